@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(raydar VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release unless the user asks otherwise: the simulator and the benchmarks are meant to be fast.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RAYDAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RAYDAR_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(RAYDAR_BUILD_BENCH "Build the Google Benchmark executable raydar_bench" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(RAYDAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/RaydarDeps.cmake)
+include(cmake/RaydarModule.cmake)
+
+add_subdirectory(sim)
+add_subdirectory(worlds)
+add_subdirectory(sensors)
+add_subdirectory(odometry)
+add_subdirectory(sim/app)
+
+if(RAYDAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

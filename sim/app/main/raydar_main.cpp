@@ -1,0 +1,3 @@
+#include "sim/app/verbs.hpp"
+
+int main(int argc, char** argv) { return raydar::cli::run(argc, argv); }

@@ -1,0 +1,99 @@
+#pragma once
+// Scenario configuration: a YAML document with `--set a.b.c=value` overrides, presets, and errors
+// that name the file, line and key path. Every key a component reads is recorded; after all
+// components have parsed their sections, check_unused() reports any key nobody read (a typo).
+//
+//   Config cfg = Config::load_file("scenarios/mine.yaml", {"radar.doppler_sigma_mps=0.05"});
+//   ConfigNode radar = cfg.root().section_with_preset("radar", "radar");  // merges presets/radar/<preset>.yaml
+//   double sigma = radar.get_in("doppler_sigma_mps", 0.01, 0.0, 10.0);
+//   cfg.check_unused();
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/error.hpp"
+
+namespace raydar {
+
+namespace detail {
+struct ConfigDoc;
+}
+
+class ConfigNode {
+ public:
+  ConfigNode() = default;
+
+  // Dotted path of this node from the document root ("" for the root).
+  const std::string& path() const { return path_; }
+  bool has(std::string_view key) const;
+  // Keys present in this map (after preset merge), in document order.
+  std::vector<std::string> keys() const;
+  // A nested section; an absent key gives an empty section where every get() returns its default.
+  ConfigNode section(std::string_view key) const;
+  // A section whose `preset: NAME` key pulls defaults from scenarios/presets/<kind>/NAME.yaml; the
+  // user's keys override the preset's, and a user key the preset does not know is an error.
+  ConfigNode section_with_preset(std::string_view key, std::string_view kind, std::string_view default_preset = "") const;
+  // Name of the preset merged into this section ("" if none).
+  const std::string& preset() const { return preset_; }
+
+  // Typed reads. T: bool, int, std::int64_t, std::uint64_t, double, std::string, std::vector<double>,
+  // std::vector<std::string>. A value of the wrong type is an error naming file, line and key.
+  template <class T>
+  T get(std::string_view key, const T& fallback) const;
+  template <class T>
+  T require(std::string_view key) const;
+  // A number in [lo, hi].
+  double get_in(std::string_view key, double fallback, double lo, double hi) const;
+  std::int64_t get_int_in(std::string_view key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const;
+  // One of `allowed`.
+  std::string get_enum(std::string_view key, const std::string& fallback, const std::vector<std::string>& allowed) const;
+
+  // "<file>:<line>: <path.key>: <message>" as a UsageError.
+  [[noreturn]] void fail(std::string_view key, const std::string& message) const;
+  // Where a key was written: "file:line", "--set path=value", or the preset file.
+  std::string where(std::string_view key) const;
+
+ private:
+  friend class Config;
+  ConfigNode(std::shared_ptr<detail::ConfigDoc> doc, YAML::Node node, std::string path);
+  YAML::Node lookup(std::string_view key) const;  // marks the key as read
+  std::string key_path(std::string_view key) const;
+
+  std::shared_ptr<detail::ConfigDoc> doc_;
+  YAML::Node node_;
+  std::string path_;
+  std::string preset_;
+  std::string preset_file_;
+};
+
+class Config {
+ public:
+  // Loads a YAML file and applies `key.path=value` overrides (values parsed as YAML).
+  static Config load_file(const std::string& path, const std::vector<std::string>& overrides = {});
+  static Config from_string(const std::string& text, const std::string& name,
+                            const std::vector<std::string>& overrides = {});
+
+  ConfigNode root() const;
+  const std::string& file() const;
+  // Throws UsageError listing every key of the document (and overrides) that no component read.
+  void check_unused() const;
+  // The document with presets resolved and overrides applied, as read so far (scenario.resolved.yaml).
+  std::string resolved_yaml() const;
+  // Applies one more override after loading.
+  void set(const std::string& assignment);
+
+ private:
+  std::shared_ptr<detail::ConfigDoc> doc_;
+};
+
+// Presets compiled into the binary from scenarios/presets/<kind>/<name>.yaml.
+std::optional<std::string_view> preset_text(std::string_view kind, std::string_view name);
+std::vector<std::string> preset_names(std::string_view kind);
+
+}  // namespace raydar

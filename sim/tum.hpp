@@ -1,0 +1,19 @@
+#pragma once
+// TUM trajectory files: one pose per line, `t x y z qx qy qz qw`, '#' starts a comment line.
+#include <iosfwd>
+#include <string>
+
+#include "sim/types.hpp"
+
+namespace raydar {
+
+// Reads a TUM file. Errors (DataError) name the file and line: wrong column count, a field that is
+// not a number, a quaternion whose norm is off by more than 1e-3, non-increasing stamps.
+PoseTrajectory read_tum(const std::string& path);
+PoseTrajectory parse_tum(std::istream& in, const std::string& name);
+
+// Writes poses with 9 decimals (stamps and positions), quaternion normalised, qw ≥ 0 not forced.
+void write_tum(const std::string& path, const PoseTrajectory& poses);
+void write_tum(std::ostream& out, const PoseTrajectory& poses);
+
+}  // namespace raydar
