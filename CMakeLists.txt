@@ -28,6 +28,7 @@ add_subdirectory(sim)
 add_subdirectory(worlds)
 add_subdirectory(sensors)
 add_subdirectory(odometry)
+add_subdirectory(sim/drive)
 add_subdirectory(sim/app)
 
 if(RAYDAR_BUILD_TESTS)

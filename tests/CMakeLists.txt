@@ -1,37 +1,41 @@
-# One test executable per module: tests/<module>_*.cpp → test_<module>. Unit tests carry the label
-# `unit` (run under the sanitizers too); files named *_e2e_*.cpp are end-to-end tests, label `e2e`.
+# One test executable per file: tests/<module>_<unit>.cpp → test_<module>_<unit>, linked with that
+# module's library (module ∈ sim, worlds, sensors, odometry, drive, app). Files named *_e2e_*.cpp
+# are end-to-end tests (label `e2e`, normal build only); all others are unit tests (label `unit`,
+# also run under AddressSanitizer + UBSan).
 include(GoogleTest)
 
-function(raydar_test_suite module libs)
-  file(GLOB unit CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_*.cpp)
-  list(FILTER unit EXCLUDE REGEX "_e2e_")
-  file(GLOB e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_e2e_*.cpp)
-  if(unit)
-    add_executable(test_${module} ${unit})
-    target_link_libraries(test_${module} PRIVATE ${libs} GTest::gtest GTest::gtest_main GTest::gmock)
-    target_compile_definitions(test_${module} PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                               RAYDAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(test_${module} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-  endif()
-  if(e2e AND NOT RAYDAR_SANITIZE)
-    add_executable(test_${module}_e2e ${e2e})
-    target_link_libraries(test_${module}_e2e PRIVATE ${libs} GTest::gtest GTest::gtest_main GTest::gmock)
-    target_compile_definitions(test_${module}_e2e PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                               RAYDAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(test_${module}_e2e PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)
-  endif()
-endfunction()
+set(RAYDAR_TEST_LIB_sim raydar_sim)
+set(RAYDAR_TEST_LIB_worlds raydar_worlds)
+set(RAYDAR_TEST_LIB_sensors raydar_sensors)
+set(RAYDAR_TEST_LIB_odometry raydar_odometry)
+set(RAYDAR_TEST_LIB_drive raydar_drive)
+set(RAYDAR_TEST_LIB_app raydar_app)
 
-raydar_test_suite(sim raydar_sim)
-raydar_test_suite(worlds raydar_worlds)
-raydar_test_suite(sensors raydar_sensors)
-raydar_test_suite(odometry raydar_odometry)
-raydar_test_suite(app raydar_app)
+file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${test_srcs})
+  get_filename_component(stem ${src} NAME_WE)
+  string(REGEX MATCH "^[a-z]+" module ${stem})
+  if(NOT DEFINED RAYDAR_TEST_LIB_${module})
+    message(FATAL_ERROR "tests/${stem}.cpp: file names start with a module (sim, worlds, sensors, odometry, drive, app)")
+  endif()
+  set(label unit)
+  if(stem MATCHES "_e2e_")
+    set(label e2e)
+    if(RAYDAR_SANITIZE)
+      continue()
+    endif()
+  endif()
+  add_executable(test_${stem} ${src})
+  target_link_libraries(test_${stem} PRIVATE ${RAYDAR_TEST_LIB_${module}} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(test_${stem} PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             RAYDAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(test_${stem} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 120)
+endforeach()
 
 if(RAYDAR_BUILD_BENCH)
   file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   add_executable(raydar_bench ${bench_srcs})
-  target_link_libraries(raydar_bench PRIVATE raydar_app benchmark::benchmark)
+  target_link_libraries(raydar_bench PRIVATE raydar_app benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(raydar_bench PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(raydar_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
