@@ -1,0 +1,391 @@
+#include "sim/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace raydar {
+namespace detail {
+
+struct ConfigDoc {
+  std::string file;
+  YAML::Node root;                            // the user's document after overrides
+  std::set<std::string> read;                 // dotted paths a component read
+  std::map<std::string, std::string> origin;  // dotted path → "--set ..." for overridden keys
+  std::map<std::string, YAML::Node> resolved; // section path → merged (preset + user) node
+};
+
+}  // namespace detail
+
+namespace {
+
+std::string join(const std::string& a, std::string_view b) {
+  return a.empty() ? std::string(b) : a + "." + std::string(b);
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : path) {
+    if (c == '.') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+// Deep copy so that overrides and merges never alias the source document.
+YAML::Node deep_copy(const YAML::Node& n) { return YAML::Clone(n); }
+
+// user keys over preset keys, recursively for maps.
+YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
+  if (!over || over.IsNull()) return deep_copy(base);
+  if (!base || !base.IsMap() || !over.IsMap()) return deep_copy(over);
+  YAML::Node out = deep_copy(base);
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    const std::string k = it->first.as<std::string>();
+    out[k] = merge(base[k], it->second);
+  }
+  return out;
+}
+
+template <class T>
+const char* type_name();
+template <> const char* type_name<bool>() { return "a boolean (true/false)"; }
+template <> const char* type_name<int>() { return "an integer"; }
+template <> const char* type_name<std::int64_t>() { return "an integer"; }
+template <> const char* type_name<std::uint64_t>() { return "a non-negative integer"; }
+template <> const char* type_name<double>() { return "a number"; }
+template <> const char* type_name<std::string>() { return "a string"; }
+template <> const char* type_name<std::vector<double>>() { return "a list of numbers"; }
+template <> const char* type_name<std::vector<std::string>>() { return "a list of strings"; }
+
+template <class T>
+bool convert(const YAML::Node& n, T& out) {
+  try {
+    if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<std::string>>) {
+      if (!n.IsSequence()) return false;
+      out.clear();
+      for (const auto& e : n) {
+        if (!e.IsScalar()) return false;
+        out.push_back(e.as<typename T::value_type>());
+      }
+      return true;
+    } else {
+      if (!n.IsScalar()) return false;
+      if constexpr (std::is_same_v<T, std::string>) {
+        out = n.Scalar();
+      } else {
+        out = n.as<T>();
+      }
+      if constexpr (std::is_same_v<T, double>) return std::isfinite(out);
+      return true;
+    }
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+ConfigNode::ConfigNode(std::shared_ptr<detail::ConfigDoc> doc, YAML::Node node, std::string path)
+    : doc_(std::move(doc)), node_(std::move(node)), path_(std::move(path)) {}
+
+std::string ConfigNode::key_path(std::string_view key) const { return join(path_, key); }
+
+bool ConfigNode::has(std::string_view key) const {
+  return node_ && node_.IsMap() && node_[std::string(key)].IsDefined();
+}
+
+std::vector<std::string> ConfigNode::keys() const {
+  std::vector<std::string> out;
+  if (!node_ || !node_.IsMap()) return out;
+  for (auto it = node_.begin(); it != node_.end(); ++it) out.push_back(it->first.as<std::string>());
+  return out;
+}
+
+YAML::Node ConfigNode::lookup(std::string_view key) const {
+  if (doc_) doc_->read.insert(key_path(key));
+  if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  return node_[std::string(key)];
+}
+
+std::string ConfigNode::where(std::string_view key) const {
+  const std::string kp = key_path(key);
+  const std::string user_file = doc_ ? doc_->file : std::string("<config>");
+  if (doc_) {
+    // An override of this key or of one of its parents.
+    for (std::string p = kp;;) {
+      auto it = doc_->origin.find(p);
+      if (it != doc_->origin.end()) return it->second;
+      const auto dot = p.rfind('.');
+      if (dot == std::string::npos) break;
+      p = p.substr(0, dot);
+    }
+    // The key as the user wrote it.
+    YAML::Node u = doc_->root;
+    bool found = true;
+    for (const auto& part : split_path(kp)) {
+      if (!u || !u.IsMap() || !u[part].IsDefined()) {
+        found = false;
+        break;
+      }
+      u.reset(u[part]);
+    }
+    if (found && u.Mark().line >= 0) return user_file + ":" + std::to_string(u.Mark().line + 1);
+  }
+  // A value that came from the preset.
+  YAML::Node n = (node_ && node_.IsMap()) ? node_[std::string(key)] : YAML::Node();
+  if (!preset_file_.empty() && n.IsDefined() && n.Mark().line >= 0)
+    return preset_file_ + ":" + std::to_string(n.Mark().line + 1);
+  if (node_ && node_.Mark().line >= 0 && preset_file_.empty()) return user_file + ":" + std::to_string(node_.Mark().line + 1);
+  return user_file;
+}
+
+void ConfigNode::fail(std::string_view key, const std::string& message) const {
+  throw UsageError(where(key) + ": " + key_path(key) + ": " + message);
+}
+
+ConfigNode ConfigNode::section(std::string_view key) const {
+  YAML::Node n = lookup(key);
+  if (n.IsDefined() && !n.IsNull() && !n.IsMap()) fail(key, "expected a section (a map of keys)");
+  ConfigNode c(doc_, n.IsDefined() && !n.IsNull() ? n : YAML::Node(YAML::NodeType::Map), key_path(key));
+  c.preset_file_ = preset_file_;
+  return c;
+}
+
+ConfigNode ConfigNode::section_with_preset(std::string_view key, std::string_view kind,
+                                           std::string_view default_preset) const {
+  ConfigNode user = section(key);
+  std::string name = user.get<std::string>("preset", std::string(default_preset));
+  if (name.empty()) return user;
+  const auto text = preset_text(kind, name);
+  if (!text) {
+    std::string allowed;
+    for (const auto& p : preset_names(kind)) allowed += (allowed.empty() ? "" : ", ") + p;
+    user.fail("preset", "unknown " + std::string(kind) + " preset '" + name + "' (allowed: " + allowed + ")");
+  }
+  const std::string preset_file = "scenarios/presets/" + std::string(kind) + "/" + name + ".yaml";
+  YAML::Node base;
+  try {
+    base = YAML::Load(std::string(*text));
+  } catch (const YAML::Exception& e) {
+    throw UsageError(preset_file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!base.IsMap()) throw UsageError(preset_file + ": a preset must be a map of keys");
+  // A user key that the preset does not define is a typo, unless it is a nested free-form map the
+  // component reads itself; sections the preset defines as maps are merged key by key.
+  std::function<void(const YAML::Node&, const YAML::Node&, const std::string&)> check =
+      [&](const YAML::Node& u, const YAML::Node& b, const std::string& path) {
+        if (!u.IsMap()) return;
+        for (auto it = u.begin(); it != u.end(); ++it) {
+          const std::string k = it->first.as<std::string>();
+          if (path.empty() && k == "preset") continue;
+          if (!b || !b.IsMap() || !b[k].IsDefined()) {
+            std::vector<std::string> allowed;
+            if (b && b.IsMap())
+              for (auto jt = b.begin(); jt != b.end(); ++jt) allowed.push_back(jt->first.as<std::string>());
+            std::string list;
+            for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+            const std::string kp = join(user.path_, path.empty() ? k : path + "." + k);
+            std::string loc = doc_ ? doc_->file : "";
+            if (doc_) {
+              auto o = doc_->origin.find(kp);
+              if (o != doc_->origin.end()) loc = o->second;
+              else if (it->first.Mark().line >= 0) loc += ":" + std::to_string(it->first.Mark().line + 1);
+            }
+            throw UsageError(loc + ": " + kp + ": unknown key for " + std::string(kind) + " preset '" + name +
+                             "' (allowed: " + list + ")");
+          }
+          check(it->second, b[k], path.empty() ? k : path + "." + k);
+        }
+      };
+  check(user.node_, base, "");
+  YAML::Node merged = merge(base, user.node_);
+  merged["preset"] = name;
+  ConfigNode out(doc_, merged, user.path_);
+  out.preset_ = name;
+  out.preset_file_ = preset_file;
+  if (doc_) doc_->resolved[user.path_] = merged;
+  return out;
+}
+
+template <class T>
+T ConfigNode::get(std::string_view key, const T& fallback) const {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  T out{};
+  if (!convert(n, out)) {
+    std::ostringstream os;
+    os << "expected " << type_name<T>();
+    if (n.IsScalar()) os << ", got '" << n.Scalar() << "'";
+    fail(key, os.str());
+  }
+  return out;
+}
+
+template <class T>
+T ConfigNode::require(std::string_view key) const {
+  YAML::Node n = (node_ && node_.IsMap()) ? node_[std::string(key)] : YAML::Node();
+  if (!n.IsDefined() || n.IsNull()) fail(key, std::string("required key is missing (") + type_name<T>() + ")");
+  return get<T>(key, T{});
+}
+
+double ConfigNode::get_in(std::string_view key, double fallback, double lo, double hi) const {
+  const double v = get<double>(key, fallback);
+  if (v < lo || v > hi) {
+    std::ostringstream os;
+    os << "must be in [" << lo << ", " << hi << "], got " << v;
+    fail(key, os.str());
+  }
+  return v;
+}
+
+std::int64_t ConfigNode::get_int_in(std::string_view key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+  const std::int64_t v = get<std::int64_t>(key, fallback);
+  if (v < lo || v > hi) {
+    std::ostringstream os;
+    os << "must be an integer in [" << lo << ", " << hi << "], got " << v;
+    fail(key, os.str());
+  }
+  return v;
+}
+
+std::string ConfigNode::get_enum(std::string_view key, const std::string& fallback,
+                                 const std::vector<std::string>& allowed) const {
+  const std::string v = get<std::string>(key, fallback);
+  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail(key, "'" + v + "' is not allowed (allowed: " + list + ")");
+  }
+  return v;
+}
+
+template bool ConfigNode::get<bool>(std::string_view, const bool&) const;
+template int ConfigNode::get<int>(std::string_view, const int&) const;
+template std::int64_t ConfigNode::get<std::int64_t>(std::string_view, const std::int64_t&) const;
+template std::uint64_t ConfigNode::get<std::uint64_t>(std::string_view, const std::uint64_t&) const;
+template double ConfigNode::get<double>(std::string_view, const double&) const;
+template std::string ConfigNode::get<std::string>(std::string_view, const std::string&) const;
+template std::vector<double> ConfigNode::get<std::vector<double>>(std::string_view, const std::vector<double>&) const;
+template std::vector<std::string> ConfigNode::get<std::vector<std::string>>(std::string_view,
+                                                                          const std::vector<std::string>&) const;
+template bool ConfigNode::require<bool>(std::string_view) const;
+template int ConfigNode::require<int>(std::string_view) const;
+template std::int64_t ConfigNode::require<std::int64_t>(std::string_view) const;
+template std::uint64_t ConfigNode::require<std::uint64_t>(std::string_view) const;
+template double ConfigNode::require<double>(std::string_view) const;
+template std::string ConfigNode::require<std::string>(std::string_view) const;
+template std::vector<double> ConfigNode::require<std::vector<double>>(std::string_view) const;
+template std::vector<std::string> ConfigNode::require<std::vector<std::string>>(std::string_view) const;
+
+// ---------------------------------------------------------------------------------------------
+
+Config Config::from_string(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+  Config c;
+  c.doc_ = std::make_shared<detail::ConfigDoc>();
+  c.doc_->file = name;
+  try {
+    c.doc_->root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw UsageError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (c.doc_->root.IsNull()) c.doc_->root = YAML::Node(YAML::NodeType::Map);
+  if (!c.doc_->root.IsMap()) throw UsageError(name + ": a scenario must be a map of keys at the top level");
+  for (const auto& o : overrides) c.set(o);
+  return c;
+}
+
+Config Config::load_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(path + ": cannot open scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return from_string(ss.str(), path, overrides);
+}
+
+void Config::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw UsageError("--set " + assignment + ": expected key.path=value");
+  const std::string path = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  YAML::Node v;
+  try {
+    v = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw UsageError("--set " + assignment + ": value is not valid YAML: " + e.msg);
+  }
+  const auto parts = split_path(path);
+  for (const auto& p : parts)
+    if (p.empty()) throw UsageError("--set " + assignment + ": empty key in path '" + path + "'");
+  YAML::Node cur = doc_->root;
+  std::string sofar;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    sofar = join(sofar, parts[i]);
+    YAML::Node next = cur[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = cur[parts[i]];
+    } else if (!next.IsMap()) {
+      throw UsageError("--set " + assignment + ": '" + sofar + "' is not a section");
+    }
+    cur.reset(next);
+  }
+  cur[parts.back()] = v;
+  doc_->origin[path] = "--set " + assignment;
+}
+
+ConfigNode Config::root() const { return ConfigNode(doc_, doc_->root, ""); }
+const std::string& Config::file() const { return doc_->file; }
+
+void Config::check_unused() const {
+  std::vector<std::string> unused;
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n, const std::string& path) {
+    if (!n.IsMap()) return;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string k = it->first.as<std::string>();
+      const std::string kp = join(path, k);
+      if (!doc_->read.count(kp)) {
+        std::string loc = doc_->file;
+        auto o = doc_->origin.find(kp);
+        if (o != doc_->origin.end()) loc = o->second;
+        else if (it->first.Mark().line >= 0) loc += ":" + std::to_string(it->first.Mark().line + 1);
+        unused.push_back(loc + ": unknown key '" + kp + "'");
+        continue;
+      }
+      walk(it->second, kp);
+    }
+  };
+  walk(doc_->root, "");
+  if (unused.empty()) return;
+  std::string msg;
+  for (const auto& u : unused) msg += (msg.empty() ? "" : "\n") + u;
+  throw UsageError(msg);
+}
+
+std::string Config::resolved_yaml() const {
+  YAML::Node out = YAML::Clone(doc_->root);
+  for (const auto& [path, node] : doc_->resolved) {
+    const auto parts = split_path(path);
+    YAML::Node cur = out;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      YAML::Node next = cur[parts[i]];
+      cur.reset(next);
+    }
+    cur[parts.back()] = node;
+  }
+  YAML::Emitter em;
+  em << out;
+  return std::string(em.c_str()) + "\n";
+}
+
+}  // namespace raydar
