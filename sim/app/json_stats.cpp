@@ -2,17 +2,17 @@
 
 namespace raydar {
 
-nlohmann::json to_json(const metrics::Stats& s) {
+nlohmann::ordered_json to_json(const metrics::Stats& s) {
   if (s.count == 0) return nullptr;
   return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"std", s.std}, {"min", s.min}, {"max", s.max}};
 }
 
-nlohmann::json to_json(const std::optional<metrics::KittiResult>& k) {
+nlohmann::ordered_json to_json(const std::optional<metrics::KittiResult>& k) {
   if (!k) return nullptr;
   return {{"trans_pct", k->trans_pct}, {"rot_deg_per_m", k->rot_deg_per_m}};
 }
 
-nlohmann::json to_json(const metrics::EvalResult& r) {
+nlohmann::ordered_json to_json(const metrics::EvalResult& r) {
   return {{"matched_poses", r.matched_poses},
           {"path_length_m", r.path_length_m},
           {"ape", {{"trans_m", to_json(r.ape.trans_m)}, {"rot_deg", to_json(r.ape.rot_deg)}}},

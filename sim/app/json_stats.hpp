@@ -7,8 +7,8 @@
 namespace raydar {
 
 // {"rmse", "mean", "median", "std", "min", "max"}, or null when there were no values.
-nlohmann::json to_json(const metrics::Stats& s);
-nlohmann::json to_json(const std::optional<metrics::KittiResult>& k);
-nlohmann::json to_json(const metrics::EvalResult& r);
+nlohmann::ordered_json to_json(const metrics::Stats& s);
+nlohmann::ordered_json to_json(const std::optional<metrics::KittiResult>& k);
+nlohmann::ordered_json to_json(const metrics::EvalResult& r);
 
 }  // namespace raydar

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include "sim/config.hpp"
+
+using namespace raydar;
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+const char* kDoc =
+    "name: test\n"
+    "seed: 3\n"
+    "world:\n"
+    "  kind: mine\n"
+    "  width_m: 6.5\n"
+    "methods: [ekf, icp]\n";
+}  // namespace
+
+TEST(Config, TypedReadsWithDefaults) {
+  Config c = Config::from_string(kDoc, "s.yaml");
+  ConfigNode r = c.root();
+  EXPECT_EQ(r.get<std::string>("name", ""), "test");
+  EXPECT_EQ(r.get<std::uint64_t>("seed", 0), 3u);
+  ConfigNode w = r.section("world");
+  EXPECT_DOUBLE_EQ(w.get_in("width_m", 6.0, 1.0, 50.0), 6.5);
+  EXPECT_DOUBLE_EQ(w.get_in("height_m", 5.0, 1.0, 50.0), 5.0);
+  EXPECT_EQ(w.get<std::string>("kind", ""), "mine");
+  EXPECT_EQ(r.get<std::vector<std::string>>("methods", {}).size(), 2u);
+  EXPECT_NO_THROW(c.check_unused());
+}
+
+TEST(Config, WrongTypeNamesFileLineAndKey) {
+  Config c = Config::from_string("world:\n  width_m: wide\n", "s.yaml");
+  const std::string e = error_of([&] { c.root().section("world").get<double>("width_m", 1.0); });
+  EXPECT_NE(e.find("s.yaml:2: world.width_m: expected a number, got 'wide'"), std::string::npos) << e;
+}
+
+TEST(Config, OutOfRangeNamesTheAllowedRange) {
+  Config c = Config::from_string("world:\n  width_m: -1\n", "s.yaml");
+  const std::string e = error_of([&] { c.root().section("world").get_in("width_m", 6.0, 1.0, 50.0); });
+  EXPECT_NE(e.find("s.yaml:2: world.width_m: must be in [1, 50], got -1"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownKeysAreReportedWithTheirLines) {
+  Config c = Config::from_string(kDoc, "s.yaml");
+  c.root().get<std::string>("name", "");
+  c.root().get<std::uint64_t>("seed", 0);
+  c.root().get<std::vector<std::string>>("methods", {});
+  c.root().section("world").get<std::string>("kind", "");
+  const std::string e = error_of([&] { c.check_unused(); });
+  EXPECT_NE(e.find("s.yaml:5: unknown key 'world.width_m'"), std::string::npos) << e;
+}
+
+TEST(Config, SetOverridesAnyKeyAndIsNamedInErrors) {
+  Config c = Config::from_string(kDoc, "s.yaml", {"world.width_m=8", "radar.doppler_sigma_mps=oops"});
+  EXPECT_DOUBLE_EQ(c.root().section("world").get<double>("width_m", 0), 8.0);
+  const std::string e = error_of([&] { c.root().section("radar").get<double>("doppler_sigma_mps", 0); });
+  EXPECT_NE(e.find("--set radar.doppler_sigma_mps=oops: radar.doppler_sigma_mps: expected a number"), std::string::npos) << e;
+  EXPECT_NE(error_of([&] { c.set("novalue"); }).find("expected key.path=value"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("name.x=1"); }).find("'name' is not a section"), std::string::npos);
+}
+
+TEST(Config, SetParsesYamlValuesSuchAsLists) {
+  Config c = Config::from_string(kDoc, "s.yaml", {"methods=[imu_doppler]"});
+  const auto m = c.root().get<std::vector<std::string>>("methods", {});
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0], "imu_doppler");
+}
+
+TEST(Config, EnumListsAllowedValues) {
+  Config c = Config::from_string("world: {kind: moon}\n", "s.yaml");
+  const std::string e = error_of([&] { c.root().section("world").get_enum("kind", "mine", {"mine", "forest", "carpark"}); });
+  EXPECT_NE(e.find("'moon' is not allowed (allowed: mine, forest, carpark)"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownPresetListsTheKnownOnes) {
+  Config c = Config::from_string("radar: {preset: nosuch}\n", "s.yaml");
+  const std::string e = error_of([&] { c.root().section_with_preset("radar", "radar"); });
+  EXPECT_NE(e.find("s.yaml:1: radar.preset: unknown radar preset 'nosuch'"), std::string::npos) << e;
+}
+
+TEST(Config, SyntaxErrorNamesTheLine) {
+  const std::string e = error_of([&] { Config::from_string("a: 1\nb: [1, 2\n", "s.yaml"); });
+  EXPECT_NE(e.find("s.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+}

@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/rng.hpp"
+
+using raydar::Rng;
+
+TEST(Rng, SameSeedAndNameGiveTheSameNumbers) {
+  Rng a = Rng::stream(42, "radar"), b = Rng::stream(42, "radar");
+  for (int i = 0; i < 1000; ++i) ASSERT_EQ(a.next_u64(), b.next_u64());
+}
+
+TEST(Rng, StreamsOfDifferentComponentsDiffer) {
+  Rng a = Rng::stream(42, "radar"), b = Rng::stream(42, "imu"), c = Rng::stream(43, "radar");
+  int same_ab = 0, same_ac = 0;
+  for (int i = 0; i < 100; ++i) {
+    const auto x = a.next_u64();
+    same_ab += x == b.next_u64();
+    same_ac += x == c.next_u64();
+  }
+  EXPECT_EQ(same_ab, 0);
+  EXPECT_EQ(same_ac, 0);
+}
+
+TEST(Rng, ChildStreamsAreIndependentOfDrawOrder) {
+  Rng base = Rng::stream(7, "radar");
+  Rng c5 = base.child(5);
+  Rng other = Rng::stream(7, "radar");
+  for (int i = 0; i < 10; ++i) other.next_u64();  // drawing from the parent does not shift children
+  Rng c5b = other.child(5);
+  EXPECT_EQ(c5.next_u64(), c5b.next_u64());
+}
+
+TEST(Rng, NormalHasUnitVarianceAndZeroMean) {
+  Rng r(1);
+  const int n = 200000;
+  double s = 0, s2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = r.normal();
+    s += x;
+    s2 += x * x;
+  }
+  EXPECT_NEAR(s / n, 0.0, 0.01);
+  EXPECT_NEAR(s2 / n, 1.0, 0.01);
+}
+
+TEST(Rng, UniformIndexIsUnbiasedAndInRange) {
+  Rng r(3);
+  int counts[7] = {0};
+  for (int i = 0; i < 70000; ++i) {
+    const auto k = r.uniform_index(7);
+    ASSERT_LT(k, 7u);
+    ++counts[k];
+  }
+  for (int c : counts) EXPECT_NEAR(c, 10000, 400);
+}
+
+TEST(Rng, PoissonMeanMatches) {
+  Rng r(9);
+  for (double mean : {0.5, 4.0, 80.0}) {
+    double s = 0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) s += double(r.poisson(mean));
+    EXPECT_NEAR(s / n, mean, 0.05 * mean + 0.02);
+  }
+}
