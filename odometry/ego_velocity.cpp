@@ -1,0 +1,248 @@
+#include "odometry/ego_velocity.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace raydar {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// Valid detections as contiguous arrays: unit direction r̂ and observation y = −v_d·scale, so
+// that the static-world model reads r̂ᵀ v_R = y (reference §1.2 step 5). Scratch buffers are
+// reused across scans of a thread, so a scan allocates nothing but its inlier list.
+struct Targets {
+  std::vector<double> x, y, z, obs;
+  std::vector<std::uint32_t> index;  // into scan.points
+  std::vector<double> scratch;
+  void clear() {
+    x.clear();
+    y.clear();
+    z.clear();
+    obs.clear();
+    index.clear();
+  }
+  std::size_t size() const { return obs.size(); }
+};
+
+Targets& scratch_targets() {
+  thread_local Targets t;
+  return t;
+}
+
+void gate(const RadarScan& scan, const EgoVelocityConfig& cfg, Targets& t) {
+  t.clear();
+  const std::size_t n = scan.points.size();
+  t.x.reserve(n);
+  t.y.reserve(n);
+  t.z.reserve(n);
+  t.obs.reserve(n);
+  t.index.reserve(n);
+  const double tan_az = std::tan(std::min(cfg.max_azimuth_deg, 89.999) * kDeg);
+  const double max_el = cfg.max_elevation_deg * kDeg;
+  const bool az_gate = cfg.max_azimuth_deg < 180.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const RadarPoint& p = scan.points[i];
+    const double px = p.x, py = p.y, pz = p.z;
+    const double rho2 = px * px + py * py;
+    const double r = std::sqrt(rho2 + pz * pz);
+    if (!(r > cfg.min_range_m && r < cfg.max_range_m)) continue;
+    if (!(p.snr_db > cfg.min_snr_db)) continue;
+    // |atan2(y, x)| < max_az, from the real boresight +x.
+    if (az_gate) {
+      if (cfg.max_azimuth_deg <= 90.0 ? !(px > 0.0 && std::abs(py) < tan_az * px)
+                                      : !(std::abs(std::atan2(py, px)) < cfg.max_azimuth_deg * kDeg))
+        continue;
+    }
+    if (!(std::abs(std::atan2(pz, std::sqrt(rho2))) < max_el)) continue;
+    if (!(pz > cfg.min_z_m && pz < cfg.max_z_m)) continue;
+    if (!std::isfinite(p.doppler)) continue;
+    const double inv = 1.0 / r;
+    t.x.push_back(px * inv);
+    t.y.push_back(py * inv);
+    t.z.push_back(pz * inv);
+    t.obs.push_back(-static_cast<double>(p.doppler) * cfg.doppler_scale);
+    t.index.push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+// Condition number of a symmetric positive semi-definite 3×3 (= ratio of its singular values).
+double condition(const Mat3& A) {
+  Eigen::SelfAdjointEigenSolver<Mat3> es;
+  es.computeDirect(A, Eigen::EigenvaluesOnly);
+  const Vec3 ev = es.eigenvalues();  // ascending
+  if (!(ev(0) > 0.0)) return std::numeric_limits<double>::infinity();
+  return ev(2) / ev(0);
+}
+
+std::size_t count_inliers(const Targets& t, const Vec3& v, double thr) {
+  const double vx = v.x(), vy = v.y(), vz = v.z();
+  const double* x = t.x.data();
+  const double* y = t.y.data();
+  const double* z = t.z.data();
+  const double* o = t.obs.data();
+  const std::size_t n = t.size();
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = x[i] * vx + y[i] * vy + z[i] * vz - o[i];
+    count += static_cast<std::size_t>(std::abs(e) < thr);
+  }
+  return count;
+}
+
+// LSQ over the selected targets with REVE's covariance and validity checks (§1.5).
+void solve_lsq(const Targets& t, const std::vector<std::uint32_t>& sel, const EgoVelocityConfig& cfg,
+               EgoVelocityResult& out) {
+  Mat3 HtH = Mat3::Zero();
+  Vec3 Hty = Vec3::Zero();
+  for (std::uint32_t k : sel) {
+    const Vec3 h(t.x[k], t.y[k], t.z[k]);
+    HtH.noalias() += h * h.transpose();
+    Hty += h * t.obs[k];
+  }
+  if (condition(HtH) >= cfg.max_condition) {
+    out.status = EgoVelocityStatus::kIllConditioned;
+    return;
+  }
+  const Eigen::LDLT<Mat3> ldlt(HtH);
+  const Vec3 v = ldlt.solve(Hty);
+  double sse = 0.0;
+  for (std::uint32_t k : sel) {
+    const double e = t.x[k] * v.x() + t.y[k] * v.y() + t.z[k] * v.z() - t.obs[k];
+    sse += e * e;
+  }
+  const double dof = static_cast<double>(sel.size()) - 3.0;
+  const double s2 = sse / dof;
+  const Mat3 P = s2 * ldlt.solve(Mat3::Identity());
+  for (int a = 0; a < 3; ++a) {
+    if (!(P(a, a) >= 0.0) || std::sqrt(P(a, a)) > cfg.max_sigma_mps(a)) {
+      out.status = EgoVelocityStatus::kSigmaTooLarge;
+      return;
+    }
+  }
+  out.v_R = v;
+  out.P_R = 0.5 * (P + P.transpose());
+  out.P_R.diagonal() += cfg.sigma_offset_mps.cwiseAbs2();
+  out.sigma_doppler_mps = std::sqrt(s2);
+  out.status = EgoVelocityStatus::kOk;
+}
+
+}  // namespace
+
+const char* to_string(EgoVelocityStatus s) {
+  switch (s) {
+    case EgoVelocityStatus::kOk: return "ok";
+    case EgoVelocityStatus::kZeroVelocity: return "zero velocity";
+    case EgoVelocityStatus::kTooFewPoints: return "too few valid points";
+    case EgoVelocityStatus::kNoConsensus: return "no RANSAC consensus (fewer than 4 inliers)";
+    case EgoVelocityStatus::kIllConditioned: return "ill-conditioned geometry";
+    case EgoVelocityStatus::kSigmaTooLarge: return "sigma above max_sigma_mps";
+  }
+  return "?";
+}
+
+int ransac_iterations(const EgoVelocityConfig& cfg) {
+  const double good = std::pow(1.0 - cfg.outlier_probability, cfg.ransac_points);
+  if (!(good < 1.0)) return 1;
+  if (!(good > 0.0)) return 1000;
+  const double n = std::floor(std::log(1.0 - cfg.success_probability) / std::log(1.0 - good));
+  return static_cast<int>(std::clamp(n, 1.0, 100000.0));
+}
+
+EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const EgoVelocityConfig& cfg, Rng& rng) {
+  EgoVelocityResult out;
+  Targets& t = scratch_targets();
+  gate(scan, cfg, t);
+  const std::size_t n = t.size();
+  out.valid_points = n;
+  const std::size_t k_min = std::max<std::size_t>(3, cfg.use_ransac ? static_cast<std::size_t>(cfg.ransac_points) : 3);
+  if (n < k_min) {
+    out.status = EgoVelocityStatus::kTooFewPoints;
+    return out;
+  }
+
+  // Zero velocity (§1.3): the (1 − p) quantile of |y|.
+  {
+    t.scratch.resize(n);
+    for (std::size_t i = 0; i < n; ++i) t.scratch[i] = std::abs(t.obs[i]);
+    std::size_t q = static_cast<std::size_t>(std::floor(static_cast<double>(n) * (1.0 - cfg.allowed_outlier_fraction)));
+    q = std::min(q, n - 1);
+    std::nth_element(t.scratch.begin(), t.scratch.begin() + static_cast<std::ptrdiff_t>(q), t.scratch.end());
+    if (t.scratch[q] < cfg.zero_velocity_threshold_mps) {
+      out.status = EgoVelocityStatus::kZeroVelocity;
+      out.v_R.setZero();
+      out.P_R = Mat3::Identity() * (cfg.sigma_zero_velocity_mps * cfg.sigma_zero_velocity_mps);
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::abs(t.obs[i]) < cfg.zero_velocity_threshold_mps) out.inliers.push_back(t.index[i]);
+      return out;
+    }
+  }
+
+  std::vector<std::uint32_t> sel;
+  sel.reserve(n);
+  if (cfg.use_ransac) {
+    const int iters = ransac_iterations(cfg);
+    const int k = cfg.ransac_points;
+    std::size_t best = 0;
+    Vec3 best_v = Vec3::Zero();
+    std::uint32_t pick[16];
+    for (int it = 0; it < iters; ++it) {
+      // k distinct indices, uniformly: the first k of a shuffle, as REVE draws them.
+      for (int j = 0; j < k; ++j) {
+        bool fresh;
+        do {
+          pick[j] = static_cast<std::uint32_t>(rng.uniform_index(n));
+          fresh = true;
+          for (int m = 0; m < j; ++m) fresh = fresh && pick[m] != pick[j];
+        } while (!fresh);
+      }
+      Mat3 HtH = Mat3::Zero();
+      Vec3 Hty = Vec3::Zero();
+      for (int j = 0; j < k; ++j) {
+        const Vec3 h(t.x[pick[j]], t.y[pick[j]], t.z[pick[j]]);
+        HtH.noalias() += h * h.transpose();
+        Hty += h * t.obs[pick[j]];
+      }
+      if (condition(HtH) >= cfg.max_condition) continue;
+      const Vec3 v = HtH.ldlt().solve(Hty);
+      const std::size_t c = count_inliers(t, v, cfg.inlier_threshold_mps);
+      if (c > best) {
+        best = c;
+        best_v = v;
+      }
+    }
+    if (best < 4) {
+      out.status = EgoVelocityStatus::kNoConsensus;
+      return out;
+    }
+    const double vx = best_v.x(), vy = best_v.y(), vz = best_v.z();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = t.x[i] * vx + t.y[i] * vy + t.z[i] * vz - t.obs[i];
+      if (std::abs(e) < cfg.inlier_threshold_mps) sel.push_back(static_cast<std::uint32_t>(i));
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) sel.push_back(static_cast<std::uint32_t>(i));
+  }
+  if (sel.size() < 4) {
+    out.status = EgoVelocityStatus::kNoConsensus;
+    return out;
+  }
+  solve_lsq(t, sel, cfg, out);
+  if (out.ok()) {
+    out.inliers.resize(sel.size());
+    for (std::size_t j = 0; j < sel.size(); ++j) out.inliers[j] = t.index[sel[j]];
+  }
+  return out;
+}
+
+BodyVelocity body_velocity_from_radar(const Vec3& v_R, const Mat3& P_R, const Iso3& T_B_radar, const Vec3& omega_B) {
+  BodyVelocity b;
+  const Mat3 R_B_R = T_B_radar.linear();
+  b.v_B = R_B_R * v_R - omega_B.cross(Vec3(T_B_radar.translation()));
+  b.P_B = R_B_R * P_R * R_B_R.transpose();
+  return b;
+}
+
+}  // namespace raydar
