@@ -37,6 +37,9 @@ class OdometryMethod {
   virtual std::optional<OdometryEstimate> add_radar(const RadarScan& scan) = 0;
   // Whether the method reports a covariance (NEES is computed only then).
   virtual bool has_covariance() const { return false; }
+  // The method's own verdict that it lost track (e.g. a streak of failed registrations); the
+  // pipeline also applies its APE rule (docs/RUN.md).
+  virtual bool diverged() const { return false; }
 };
 
 }  // namespace raydar

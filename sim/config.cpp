@@ -347,13 +347,14 @@ void Config::set(const std::string& assignment) {
 ConfigNode Config::root() const { return ConfigNode(doc_, doc_->root, ""); }
 const std::string& Config::file() const { return doc_->file; }
 
-void Config::check_unused() const {
+void Config::check_unused(const std::vector<std::string>& except) const {
   std::vector<std::string> unused;
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n, const std::string& path) {
     if (!n.IsMap()) return;
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string k = it->first.as<std::string>();
       const std::string kp = join(path, k);
+      if (path.empty() && std::find(except.begin(), except.end(), k) != except.end()) continue;
       if (!doc_->read.count(kp)) {
         std::string loc = doc_->file;
         auto o = doc_->origin.find(kp);

@@ -81,8 +81,9 @@ class Config {
 
   ConfigNode root() const;
   const std::string& file() const;
-  // Throws UsageError listing every key of the document (and overrides) that no component read.
-  void check_unused() const;
+  // Throws UsageError listing every key of the document (and overrides) that no component read,
+  // skipping the top-level sections named in `except` (checked later, once they are read).
+  void check_unused(const std::vector<std::string>& except = {}) const;
   // The document with presets resolved and overrides applied, as read so far (scenario.resolved.yaml).
   std::string resolved_yaml() const;
   // Applies one more override after loading.
