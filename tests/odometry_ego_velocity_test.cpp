@@ -1,0 +1,250 @@
+#include "odometry/ego_velocity.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "odometry_synthetic.hpp"
+
+namespace raydar {
+namespace {
+
+// A moving radar state: the synthetic drive at cruise, bumps and weave on.
+struct Fixture {
+  synth::DriveScript script;
+  Trajectory truth;
+  Calibration calib = synth::default_calibration();
+  Fixture() {
+    script.bump_amplitude_m = 0.1;
+    script.roll_amplitude_rad = 0.03;
+    truth = synth::make_drive(script);
+  }
+  TrajectoryState cruise(double dt = 0.0) const { return truth.state(script.standstill_s + script.ramp_s + 3.0 + dt); }
+};
+
+TEST(EgoVelocity, RansacIterationsMatchReveFormula) {
+  EgoVelocityConfig c;  // REVE default (0.4, 0.9999, 3)
+  EXPECT_EQ(ransac_iterations(c), 37);
+  c.outlier_probability = 0.5;
+  c.success_probability = 0.999;
+  EXPECT_EQ(ransac_iterations(c), 51);
+  c.success_probability = 0.99999;
+  EXPECT_EQ(ransac_iterations(c), 86);
+  c.outlier_probability = 0.05;
+  c.success_probability = 0.995;
+  c.ransac_points = 5;
+  EXPECT_EQ(ransac_iterations(c), 3);
+}
+
+TEST(EgoVelocity, IdealScanRecoversRadarVelocityTo1e6) {
+  Fixture f;
+  Rng gen(1), rng(2);
+  synth::RadarSpec spec;
+  spec.points = 2000;
+  for (int k = 0; k < 10; ++k) {
+    const TrajectoryState s = f.cruise(0.37 * k);
+    const RadarScan scan = synth::make_scan(s, f.calib, spec, gen, k);
+    const EgoVelocityResult r = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng);
+    ASSERT_EQ(r.status, EgoVelocityStatus::kOk) << to_string(r.status);
+    const Vec3 v_true = synth::radar_velocity(s, f.calib);
+    EXPECT_GT(v_true.norm(), 4.0);
+    EXPECT_LT((r.v_R - v_true).norm(), 1e-6) << r.v_R.transpose() << " vs " << v_true.transpose();
+    EXPECT_EQ(r.inliers.size(), scan.points.size());
+  }
+}
+
+TEST(EgoVelocity, NormalisedErrorFollowsChiSquare3WithDopplerNoise) {
+  Fixture f;
+  Rng gen(3), rng(4);
+  synth::RadarSpec spec;
+  spec.points = 300;
+  spec.doppler_sigma_mps = 0.03;
+  EgoVelocityConfig cfg;
+  cfg.sigma_offset_mps.setZero();  // the floor would make it conservative; test the LSQ part alone
+  const int trials = 600;
+  double sum = 0;
+  int below_95 = 0;
+  for (int k = 0; k < trials; ++k) {
+    const TrajectoryState s = f.cruise(0.021 * k);
+    const RadarScan scan = synth::make_scan(s, f.calib, spec, gen, k);
+    const EgoVelocityResult r = estimate_ego_velocity(scan, cfg, rng);
+    ASSERT_TRUE(r.ok());
+    const Vec3 e = r.v_R - synth::radar_velocity(s, f.calib);
+    const double d2 = e.dot(r.P_R.ldlt().solve(e));
+    sum += d2;
+    below_95 += d2 < 7.8147;
+  }
+  // Mean of χ²(3) is 3 with std √6/√600 = 0.1; the 95 % quantile is 7.81 (binomial std 0.9 %).
+  EXPECT_NEAR(sum / trials, 3.0, 0.35);
+  EXPECT_NEAR(static_cast<double>(below_95) / trials, 0.95, 0.03);
+}
+
+TEST(EgoVelocity, SigmaOffsetFloorMakesCovarianceConservative) {
+  Fixture f;
+  Rng gen(5), rng(6);
+  synth::RadarSpec spec;
+  spec.doppler_sigma_mps = 0.03;
+  const RadarScan scan = synth::make_scan(f.cruise(), f.calib, spec, gen, 0);
+  EgoVelocityConfig no_floor;
+  no_floor.sigma_offset_mps.setZero();
+  Rng rng2 = rng;
+  const EgoVelocityResult a = estimate_ego_velocity(scan, no_floor, rng);
+  const EgoVelocityResult b = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng2);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_LT((a.v_R - b.v_R).norm(), 1e-12);
+  const Vec3 floor2 = EgoVelocityConfig{}.sigma_offset_mps.cwiseAbs2();
+  EXPECT_NEAR((b.P_R - a.P_R).diagonal().x(), floor2.x(), 1e-15);
+  EXPECT_NEAR((b.P_R - a.P_R).diagonal().z(), floor2.z(), 1e-15);
+}
+
+TEST(EgoVelocity, ThirtyPercentOutliersAndAMoverFallOut) {
+  Fixture f;
+  Rng gen(7), rng(8);
+  synth::RadarSpec spec;
+  spec.points = 1000;
+  spec.doppler_sigma_mps = 0.02;
+  spec.outlier_fraction = 0.30;
+  spec.mover_fraction = 0.15;  // a truck coming the other way at 8 m/s
+  for (int k = 0; k < 20; ++k) {
+    const TrajectoryState s = f.cruise(0.5 * k);
+    RadarScan scan = synth::make_scan(s, f.calib, spec, gen, k);
+    const EgoVelocityResult r = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng);
+    ASSERT_EQ(r.status, EgoVelocityStatus::kOk) << to_string(r.status);
+    const Vec3 v_true = synth::radar_velocity(s, f.calib);
+    EXPECT_LT((r.v_R - v_true).norm(), 0.02);
+    // Inliers: about the 55 % static points, plus the few outliers that land within the threshold.
+    const double frac = static_cast<double>(r.inliers.size()) / scan.points.size();
+    EXPECT_GT(frac, 0.5);
+    EXPECT_LT(frac, 0.6);
+  }
+}
+
+TEST(EgoVelocity, MoverPointsAreNotInliers) {
+  Fixture f;
+  Rng gen(9), rng(10);
+  synth::RadarSpec spec;
+  spec.points = 400;
+  spec.doppler_sigma_mps = 0.02;
+  const TrajectoryState s = f.cruise();
+  RadarScan scan = synth::make_scan(s, f.calib, spec, gen, 0);
+  // Overwrite a cluster of 100 points with a mover's Doppler; remember them.
+  const Vec3 v_R = synth::radar_velocity(s, f.calib);
+  const Vec3 mover_R(-7.0, 1.0, 0.0);
+  std::set<std::uint32_t> mover;
+  for (std::uint32_t i = 0; i < 100; ++i) {
+    RadarPoint& p = scan.points[i * 4];
+    const Vec3 u = Vec3(p.x, p.y, p.z).normalized();
+    p.doppler = static_cast<float>(-u.dot(v_R - mover_R));
+    mover.insert(i * 4);
+  }
+  const EgoVelocityResult r = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng);
+  ASSERT_TRUE(r.ok());
+  std::size_t leaked = 0;
+  for (std::uint32_t i : r.inliers) leaked += mover.count(i);
+  EXPECT_LE(leaked, 2u);  // a mover point is an inlier only where −r̂·v_mover is within 0.15 m/s
+  EXPECT_LT((r.v_R - v_R).norm(), 0.02);
+}
+
+TEST(EgoVelocity, StandstillIsDetectedAsZeroVelocity) {
+  Fixture f;
+  Rng gen(11), rng(12);
+  synth::RadarSpec spec;
+  spec.doppler_sigma_mps = 0.01;
+  spec.outlier_fraction = 0.1;
+  const RadarScan scan = synth::make_scan(f.truth.state(1.0), f.calib, spec, gen, 0);
+  const EgoVelocityResult r = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng);
+  EXPECT_EQ(r.status, EgoVelocityStatus::kZeroVelocity);
+  EXPECT_EQ(r.v_R, Vec3::Zero());
+  EXPECT_NEAR(r.P_R(0, 0), 0.025 * 0.025, 1e-15);
+  EXPECT_GT(r.inliers.size(), 300u);
+}
+
+TEST(EgoVelocity, TooFewPointsIsAStatusNotAnError) {
+  Fixture f;
+  Rng gen(13), rng(14);
+  synth::RadarSpec spec;
+  spec.points = 2;
+  const RadarScan scan = synth::make_scan(f.cruise(), f.calib, spec, gen, 0);
+  EgoVelocityResult r;
+  EXPECT_NO_THROW(r = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng));
+  EXPECT_EQ(r.status, EgoVelocityStatus::kTooFewPoints);
+  EXPECT_FALSE(r.ok());
+  RadarScan empty;
+  EXPECT_EQ(estimate_ego_velocity(empty, EgoVelocityConfig{}, rng).status, EgoVelocityStatus::kTooFewPoints);
+}
+
+TEST(EgoVelocity, CollinearDirectionsAreIllConditioned) {
+  Fixture f;
+  Rng rng(15);
+  RadarScan scan;
+  const Vec3 v_R(5.0, 0.2, 0.1);
+  for (int i = 0; i < 50; ++i) {
+    // All points within 0.05° of the boresight: the lateral velocity is unobservable.
+    const Vec3 u = Vec3(1.0, 1e-3 * std::sin(i), 1e-3 * std::cos(i)).normalized();
+    RadarPoint p;
+    p.x = static_cast<float>(10 * u.x());
+    p.y = static_cast<float>(10 * u.y());
+    p.z = static_cast<float>(10 * u.z());
+    p.doppler = static_cast<float>(-u.dot(v_R));
+    p.snr_db = 20;
+    scan.points.push_back(p);
+  }
+  const EgoVelocityResult r = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng);
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(r.status == EgoVelocityStatus::kIllConditioned || r.status == EgoVelocityStatus::kNoConsensus)
+      << to_string(r.status);
+}
+
+TEST(EgoVelocity, GatesMeasureAzimuthFromTheRealBoresight) {
+  RadarScan scan;
+  auto add = [&](double az_deg, double el_deg, double r, float snr) {
+    const double az = az_deg * synth::kPi / 180, el = el_deg * synth::kPi / 180;
+    RadarPoint p;
+    p.x = static_cast<float>(r * std::cos(el) * std::cos(az));
+    p.y = static_cast<float>(r * std::cos(el) * std::sin(az));
+    p.z = static_cast<float>(r * std::sin(el));
+    p.snr_db = snr;
+    scan.points.push_back(p);
+  };
+  add(0, 0, 10, 20);     // boresight: kept
+  add(55, 0, 10, 20);    // left, inside ±60°: kept
+  add(-55, 5, 10, 20);   // right: kept
+  add(65, 0, 10, 20);    // outside azimuth
+  add(180, 0, 10, 20);   // behind
+  add(-90, 0, 10, 20);   // REVE's boresight (−y in our frame): must not pass
+  add(0, 65, 10, 20);    // outside elevation
+  add(0, 0, 0.1, 20);    // too close
+  add(0, 0, 150, 20);    // too far
+  add(0, 0, 10, 1);      // weak
+  Rng rng(16);
+  const EgoVelocityResult r = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng);
+  EXPECT_EQ(r.valid_points, 3u);
+}
+
+TEST(EgoVelocity, SameGeneratorStateGivesIdenticalResult) {
+  Fixture f;
+  Rng gen(17);
+  synth::RadarSpec spec;
+  spec.doppler_sigma_mps = 0.05;
+  spec.outlier_fraction = 0.3;
+  const RadarScan scan = synth::make_scan(f.cruise(), f.calib, spec, gen, 0);
+  Rng a(99), b(99);
+  const EgoVelocityResult ra = estimate_ego_velocity(scan, EgoVelocityConfig{}, a);
+  const EgoVelocityResult rb = estimate_ego_velocity(scan, EgoVelocityConfig{}, b);
+  EXPECT_EQ(ra.v_R, rb.v_R);
+  EXPECT_EQ(ra.inliers, rb.inliers);
+}
+
+TEST(EgoVelocity, BodyVelocitySubtractsLeverArmRate) {
+  Fixture f;
+  const TrajectoryState s = f.cruise(1.3);
+  ASSERT_GT(s.omega_B.norm(), 0.01);
+  const Vec3 v_R = synth::radar_velocity(s, f.calib);
+  const BodyVelocity b = body_velocity_from_radar(v_R, Mat3::Identity() * 0.01, f.calib.T_B_radar, s.omega_B);
+  EXPECT_LT((b.v_B - s.q_W_B.conjugate() * s.v_W).norm(), 1e-12);
+  const Mat3 R = f.calib.T_B_radar.linear();
+  EXPECT_LT((b.P_B - 0.01 * R * R.transpose()).norm(), 1e-15);
+}
+
+}  // namespace
+}  // namespace raydar
