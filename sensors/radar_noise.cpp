@@ -1,0 +1,106 @@
+#include "sensors/radar_noise.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace raydar {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+enum StreamId : std::uint64_t { kDetection = 1, kRange, kAngle, kDoppler, kSnr, kClutter, kStamp };
+}  // namespace
+
+RadarRngStreams::RadarRngStreams(const Rng& scan)
+    : detection(scan.child(kDetection)),
+      range(scan.child(kRange)),
+      angle(scan.child(kAngle)),
+      doppler(scan.child(kDoppler)),
+      snr(scan.child(kSnr)),
+      clutter(scan.child(kClutter)),
+      stamp(scan.child(kStamp)) {}
+
+double angle_sigma_rad(double beamwidth_rad, double k, double snr_linear, double floor_rad) {
+  const double snr = std::max(snr_linear, 1e-12);
+  const double s = beamwidth_rad / (k * std::sqrt(2.0 * snr));
+  return std::sqrt(floor_rad * floor_rad + s * s);
+}
+
+double quantise(double value, double step) { return std::round(value / step) * step; }
+
+double wrap_doppler(double v, double v_max) {
+  const double span = 2.0 * v_max;
+  return v - span * std::floor((v + v_max) / span);
+}
+
+RadarPoint measure_detection(const RadarDetection& d, const RadarConfig& cfg, RadarRngStreams& rng) {
+  double range = d.p_R.norm();
+  double az = std::atan2(d.p_R.y(), d.p_R.x());
+  double el = std::atan2(d.p_R.z(), std::hypot(d.p_R.x(), d.p_R.y()));
+  double doppler = d.doppler_mps;
+  double snr_db = 10.0 * std::log10(std::max(d.snr_linear, 1e-30));
+
+  if (cfg.range_noise) range = std::max(0.0, range + rng.range.normal(0.0, cfg.range_sigma_m));
+  if (cfg.angle_noise) {
+    az += rng.angle.normal() * angle_sigma_rad(cfg.azimuth_beamwidth_deg * kDeg, cfg.angle_noise_k, d.snr_linear,
+                                               cfg.azimuth_sigma_floor_deg * kDeg);
+    el += rng.angle.normal() * angle_sigma_rad(cfg.elevation_beamwidth_deg * kDeg, cfg.angle_noise_k, d.snr_linear,
+                                               cfg.elevation_sigma_floor_deg * kDeg);
+  }
+  if (cfg.doppler_noise) doppler += rng.doppler.normal(0.0, cfg.doppler_sigma_mps);
+  if (cfg.doppler_quantisation) doppler = quantise(doppler, cfg.doppler_resolution_mps);
+  if (cfg.doppler_wrapping) doppler = wrap_doppler(doppler, cfg.doppler_max_mps);
+  if (cfg.snr_noise) snr_db += rng.snr.normal(0.0, cfg.snr_sigma_db);
+
+  RadarPoint p;
+  const double ce = std::cos(el);
+  p.x = static_cast<float>(range * ce * std::cos(az));
+  p.y = static_cast<float>(range * ce * std::sin(az));
+  p.z = static_cast<float>(range * std::sin(el));
+  p.doppler = static_cast<float>(doppler);
+  p.snr_db = static_cast<float>(snr_db);
+  p.power = static_cast<float>(snr_db + cfg.noise_floor_dbm);
+  p.range = static_cast<float>(range);
+  p.azimuth = static_cast<float>(az);
+  p.elevation = static_cast<float>(el);
+  return p;
+}
+
+double expected_clutter_per_scan(const RadarConfig& cfg) {
+  if (!cfg.clutter) return 0.0;
+  const int bin_lo = static_cast<int>(std::ceil(cfg.min_range_m / cfg.range_resolution_m));
+  const double bins = std::max(0, cfg.range_bins() - bin_lo);
+  return cfg.false_alarm_probability * bins * cfg.azimuth_cells() * cfg.elevation_cells();
+}
+
+void sample_clutter(const RadarConfig& cfg, Rng& rng, std::vector<RadarDetection>& out) {
+  const double mean = expected_clutter_per_scan(cfg);
+  if (mean <= 0.0) return;
+  const std::uint64_t n = rng.poisson(mean);
+  const int n_az = cfg.azimuth_cells(), n_el = cfg.elevation_cells();
+  const double az_res = cfg.azimuth_resolution_deg * kDeg, el_res = cfg.elevation_resolution_deg * kDeg;
+  const double az_left = 0.5 * n_az * az_res, el_top = 0.5 * n_el * el_res;
+  const int bin_lo = static_cast<int>(std::ceil(cfg.min_range_m / cfg.range_resolution_m));
+  const int bins = cfg.range_bins() - bin_lo;
+  const double T = cfg.threshold_snr_linear();
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const auto ia = static_cast<double>(rng.uniform_index(static_cast<std::uint64_t>(n_az)));
+    const auto ie = static_cast<double>(rng.uniform_index(static_cast<std::uint64_t>(n_el)));
+    const auto ib = static_cast<double>(bin_lo + static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(bins))));
+    const double az = az_left - (ia + rng.uniform()) * az_res;
+    const double el = el_top - (ie + rng.uniform()) * el_res;
+    const double r = std::min((ib + rng.uniform()) * cfg.range_resolution_m, cfg.max_range_m);
+    RadarDetection d;
+    d.p_R = r * Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    d.doppler_mps = rng.uniform(-cfg.doppler_max_mps, cfg.doppler_max_mps);
+    d.snr_linear = T - std::log(1.0 - rng.uniform());  // T + Exp(1)
+    d.truth.range = static_cast<float>(r);
+    d.truth.doppler = static_cast<float>(d.doppler_mps);
+    d.truth.material = 0xFFFF;  // no reflector
+    d.truth.object_id = 0;
+    d.truth.flags = kPointClutter;
+    out.push_back(d);
+  }
+}
+
+}  // namespace raydar

@@ -1,0 +1,48 @@
+#pragma once
+// Everything random a radar scan adds to the exact detections, in one visible place
+// (docs/RADAR.md steps 4–6): range, angle, Doppler and SNR noise; Doppler quantisation and
+// wrapping; and false alarms (clutter). Each effect has its own stream, so switching one on or off
+// never shifts another's numbers.
+#include <vector>
+
+#include "sensors/radar_config.hpp"
+#include "sim/measurements.hpp"
+#include "sim/rng.hpp"
+#include "sim/types.hpp"
+
+namespace raydar {
+
+// A detection before measurement noise: exact values in the radar frame R.
+struct RadarDetection {
+  Vec3 p_R = Vec3::Zero();   // refined position of the detection, m
+  double doppler_mps = 0.0;  // noise-free range rate, positive receding
+  double snr_linear = 0.0;   // true signal-to-noise ratio of the cell
+  RadarPointTruth truth;
+};
+
+// The per-scan streams, all derived from the scan's Rng (child streams: order-independent).
+struct RadarRngStreams {
+  Rng detection, range, angle, doppler, snr, clutter, stamp;
+  explicit RadarRngStreams(const Rng& scan);
+};
+
+// σ of a monopulse-style angle estimate (sim_peers.md §1.9 step 5):
+// σ² = floor² + (beamwidth / (k·√(2·SNR)))².
+double angle_sigma_rad(double beamwidth_rad, double k, double snr_linear, double floor_rad);
+// Nearest multiple of step.
+double quantise(double value, double step);
+// Doppler ambiguity: folds v into [−v_max, v_max).
+double wrap_doppler(double v_mps, double v_max_mps);
+
+// The reported point of one detection: noise (each kind switchable), quantisation and wrapping
+// applied; x y z recomputed from the noisy range and angles.
+RadarPoint measure_detection(const RadarDetection& d, const RadarConfig& cfg, RadarRngStreams& rng);
+
+// False alarms: Poisson(Pfa · cells) detections spread uniformly over the range–angle cells; a
+// noise-only cell above the threshold T has SNR T + Exp(1) (exponential noise power), and a
+// Doppler uniform over the unambiguous interval. Appends to `out`.
+void sample_clutter(const RadarConfig& cfg, Rng& rng, std::vector<RadarDetection>& out);
+// Expected clutter count per scan.
+double expected_clutter_per_scan(const RadarConfig& cfg);
+
+}  // namespace raydar
