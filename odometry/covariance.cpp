@@ -1,0 +1,52 @@
+#include "odometry/covariance.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace raydar {
+
+Mat3 plane_regularized(const Mat3& sample_cov) {
+  Eigen::SelfAdjointEigenSolver<Mat3> es;
+  es.computeDirect(sample_cov);  // eigenvalues ascending: column 0 is the normal
+  const Vec3 values(1e-3, 1.0, 1.0);
+  return es.eigenvectors() * values.asDiagonal() * es.eigenvectors().transpose();
+}
+
+Mat3 sample_covariance(const std::vector<Vec3>& points, const std::size_t* idx, std::size_t n, const Vec3& origin) {
+  // Moments about a nearby origin: E[ppᵀ] − μμᵀ loses digits when the points are far from 0.
+  Vec3 mean = Vec3::Zero();
+  Mat3 second = Mat3::Zero();
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3 d = points[idx[j]] - origin;
+    mean += d;
+    second.noalias() += d * d.transpose();
+  }
+  mean /= static_cast<double>(n);
+  return second / static_cast<double>(n) - mean * mean.transpose();
+}
+
+Vec3 normal_of(const Mat3& sample_cov) {
+  Eigen::SelfAdjointEigenSolver<Mat3> es;
+  es.computeDirect(sample_cov);
+  return es.eigenvectors().col(0).normalized();
+}
+
+std::vector<Mat3> estimate_plane_covariances(const std::vector<Vec3>& points, const KdTree& tree, int k) {
+  std::vector<Mat3> covs(points.size(), Mat3::Identity());
+  const std::size_t kk = static_cast<std::size_t>(std::max(k, 1));
+  // Each point's result depends only on its own neighbourhood, so the parallel loop is deterministic.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::vector<std::size_t> idx(kk);
+    std::vector<double> d2(kk);
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const std::size_t n = tree.knn(points[i], kk, idx.data(), d2.data());
+      if (n < 5) continue;
+      covs[i] = plane_regularized(sample_covariance(points, idx.data(), n, points[i]));
+    }
+  });
+  return covs;
+}
+
+}  // namespace raydar

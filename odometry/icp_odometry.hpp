@@ -1,0 +1,66 @@
+#pragma once
+// `icp` and `icp_4dof`: point-to-plane ICP of each scan against a monolithic local map, with the
+// IMU+Doppler pose as prior (norlab_icp_mapper with libpointmatcher, as the study ran it; see
+// docs/ODOMETRY_SCAN_MATCHING.md). Per scan:
+//   prior  T_prior = T_W_B(k−1) · D(k−1)⁻¹ D(k), D = IMU+Doppler dead reckoning (norlab's
+//          odom→map correction times the odometry pose);
+//   match  the preprocessed scan (body frame) against the map, trimmed 1-NN point-to-plane;
+//          icp_4dof frees only yaw and x, y, z, so roll and pitch stay the prior's (the AHRS's);
+//   map    insert the corrected scan (0.1 m density), crop the map to the sensor range.
+#include <cstdint>
+#include <memory>
+
+#include "odometry/imu_doppler.hpp"
+#include "odometry/local_map.hpp"
+#include "odometry/scan_matcher.hpp"
+#include "odometry/preprocess.hpp"
+#include "odometry/registration.hpp"
+
+namespace raydar {
+
+struct IcpOdometryConfig {
+  bool four_dof = false;
+  // The reading, in the radar frame. The range crop is norlab's sensorMaxRange radius filter; the
+  // voxel grid stands in for libpointmatcher's reading subsampling (RandomSampling 0.75 by default).
+  PreprocessConfig preprocess{.min_range_m = 0.5, .max_range_m = 42.0, .voxel_m = 0.4, .outlier_radius_m = 0.0, .outlier_min_neighbors = 1};
+  LocalMapConfig map;
+  double sensor_max_range_m = 42.0;  // map kept within this radius of the vehicle (Hugin short range)
+  // Matching (libpointmatcher force4DOF test config: KDTree maxDist 1.5 m, TrimmedDist 0.80,
+  // Differential 0.001 rad / 0.01 m, Counter 100, Bound 0.5 rad / 2 m).
+  RegistrationConfig registration{.max_iterations = 100, .rotation_eps_rad = 1e-3, .translation_eps_m = 1e-2,
+                                  .max_correspondence_distance_m = 1.5, .trim_ratio = 0.8, .min_inliers = 30};
+  double max_correction_rotation_rad = 0.5;  // a larger correction of the prior is a failure
+  double max_correction_translation_m = 2.0;
+  int divergence_streak = 8;  // this many failed registrations in a row latch diverged()
+  ImuDopplerConfig prior;
+};
+
+class IcpOdometry : public ScanMatcher {
+ public:
+  IcpOdometry(IcpOdometryConfig cfg, std::uint64_t seed);
+
+  std::string id() const override { return cfg_.four_dof ? "icp_4dof" : "icp"; }
+  void set_calibration(const Calibration& calib) override;
+  void add_imu(const ImuSample& sample) override;
+  std::optional<OdometryEstimate> add_radar(const RadarScan& scan) override;
+
+  bool diverged() const override { return diverged_; }
+  std::size_t failed_registrations() const override { return failed_; }
+  const LocalMap& map() const { return map_; }
+  const RegistrationResult& last_registration() const { return last_; }
+
+ private:
+  IcpOdometryConfig cfg_;
+  Calibration calib_;
+  ImuDoppler prior_;
+  LocalMap map_;
+  bool started_ = false;
+  Iso3 T_W_B_ = Iso3::Identity();
+  Iso3 D_prev_ = Iso3::Identity();  // dead-reckoning pose at the previous scan
+  RegistrationResult last_;
+  int streak_ = 0;
+  std::size_t failed_ = 0;
+  bool diverged_ = false;
+};
+
+}  // namespace raydar

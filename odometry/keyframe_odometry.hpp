@@ -1,0 +1,91 @@
+#pragma once
+// `apdgicp`, `apdgicp_imu_prior` and `ndt`: scan-to-keyframe registration, the 4DRadarSLAM
+// (hdl_graph_slam) front-end. Per scan, in the radar frame R:
+//   guess   prev_trans (keyframe ← previous scan; no motion since the previous scan), times the
+//           IMU+Doppler increment between the two scans when use_prior (apdgicp_imu_prior, ndt);
+//   match   source = this scan, target = the keyframe scan (APDGICP or NDT);
+//   reject  a registration that does not converge, or whose motion relative to the previous scan
+//           exceeds max_acceptable_*: the guess is kept and the estimate is not fresh
+//           (hdl_graph_slam's rejection; 4DRadarSLAM's code applies the jump anyway, see docs);
+//   pose    T_W_R = T_W_Rkf · T_kf_cur;
+//   key     a new keyframe when ‖t‖ ≥ keyframe_delta_trans_m or angle ≥ keyframe_delta_angle_rad
+//           relative to the keyframe (full rotation angle, as 4DRadarSLAM).
+#include <cstdint>
+#include <memory>
+
+#include "odometry/factors.hpp"
+#include "odometry/imu_doppler.hpp"
+#include "odometry/kdtree.hpp"
+#include "odometry/scan_matcher.hpp"
+#include "odometry/point_cloud.hpp"
+#include "odometry/preprocess.hpp"
+#include "odometry/registration.hpp"
+#include "odometry/voxel_map.hpp"
+
+namespace raydar {
+
+struct KeyframeOdometryConfig {
+  enum class Matcher { Apdgicp, Ndt };
+  Matcher matcher = Matcher::Apdgicp;
+  bool use_prior = false;
+  // 4DRadarSLAM preprocessing: distance filter 2–100 m (cropped to the Hugin's 42 m), voxel grid
+  // 0.1 m (scaled to the Hugin's coarser angular resolution, see docs), radius outlier 0.5 m / 1.
+  PreprocessConfig preprocess{.min_range_m = 2.0, .max_range_m = 42.0, .voxel_m = 0.25, .outlier_radius_m = 0.5, .outlier_min_neighbors = 1};
+  // APDGICP: k = 20 neighbours for covariances, the radar covariance model (Hugin resolutions).
+  int covariance_knn = 20;
+  RadarCovarianceModel radar{.dist_var = 0.54, .azimuth_var_deg = 1.25, .elevation_var_deg = 1.7,
+                             .axes = RadarCovarianceModel::Axes::Intended};
+  // NDT: ndt_omp defaults (resolution 1 m, 6 points per voxel, eigenvalue floor 1 %, outlier ratio
+  // 0.55, step cap 0.1).
+  NdtMapConfig ndt;
+  double ndt_outlier_ratio = 0.55;
+  // 4DRadarSLAM launch: ε_t 0.1, rotation ε 2e-3 (class default), 64 iterations, max corr 2.0 m.
+  RegistrationConfig registration{.max_iterations = 64, .rotation_eps_rad = 2e-3, .translation_eps_m = 0.1,
+                                  .max_correspondence_distance_m = 2.0, .min_inliers = 30};
+  double keyframe_delta_trans_m = 0.5;
+  double keyframe_delta_angle_rad = 0.2612;  // 15°
+  bool transform_thresholding = true;
+  double max_acceptable_trans_m = 1.0;
+  double max_acceptable_angle_rad = 3.0 * M_PI / 180.0;  // the launch's "3 degree", read as degrees
+  int divergence_streak = 8;
+  ImuDopplerConfig prior;
+};
+
+class KeyframeOdometry : public ScanMatcher {
+ public:
+  KeyframeOdometry(std::string id, KeyframeOdometryConfig cfg, std::uint64_t seed);
+
+  std::string id() const override { return id_; }
+  void set_calibration(const Calibration& calib) override;
+  void add_imu(const ImuSample& sample) override;
+  std::optional<OdometryEstimate> add_radar(const RadarScan& scan) override;
+
+  bool diverged() const override { return diverged_; }
+  std::size_t failed_registrations() const override { return failed_; }
+  std::size_t keyframes() const { return keyframes_; }
+  const RegistrationResult& last_registration() const { return last_; }
+
+ private:
+  struct Frame {
+    PointCloud cloud;  // radar frame
+    KdTree tree;       // APDGICP target search
+    GaussianVoxelMap ndt;
+  };
+  Frame make_frame(const RadarScan& scan) const;
+
+  std::string id_;
+  KeyframeOdometryConfig cfg_;
+  Calibration calib_;
+  ImuDoppler prior_;
+  bool started_ = false;
+  std::unique_ptr<Frame> keyframe_;
+  Iso3 T_W_Rkf_ = Iso3::Identity();
+  Iso3 prev_trans_ = Iso3::Identity();  // T_kf_prev
+  Iso3 D_prev_ = Iso3::Identity();
+  RegistrationResult last_;
+  int streak_ = 0;
+  std::size_t failed_ = 0, keyframes_ = 0;
+  bool diverged_ = false;
+};
+
+}  // namespace raydar

@@ -1,0 +1,60 @@
+#pragma once
+// The monolithic local map of the scan-to-submap ICP (norlab_icp_mapper `Map` semantics): a new
+// point enters only if its nearest map point is at least min_dist_new_point_m away; each map point
+// carries a normal from its normal_knn nearest map neighbours; the map is kept within the sensor
+// range around the vehicle. Storage is a voxel hash of small cells (KISS-ICP VoxelHashMap layout);
+// nearest-neighbour queries search rings of cells outward until the answer is exact.
+//
+// Normals are computed once, when a point enters, from the map after the whole scan is inserted
+// (norlab recomputes every map normal after each update; that costs O(map) per scan, too slow for
+// 80 Hz, and a point's neighbourhood barely changes after the scans that first see it).
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "odometry/voxel_map.hpp"
+#include "sim/types.hpp"
+
+namespace raydar {
+
+struct LocalMapConfig {
+  double min_dist_new_point_m = 0.1;  // the study's map density (norlab default 0.03)
+  int normal_knn = 15;                // the study's "15 NN for normals"
+  double normal_max_radius_m = 1.5;   // neighbours beyond this do not enter a normal
+  double cell_m = 0.5;                // hash cell side; only speed depends on it
+};
+
+class LocalMap {
+ public:
+  explicit LocalMap(const LocalMapConfig& cfg = {});
+
+  std::size_t size() const { return n_points_; }
+  bool empty() const { return n_points_ == 0; }
+
+  // Adds the points (world frame) that are at least min_dist_new_point_m from every point already
+  // in the map, then estimates their normals. Returns how many were added.
+  std::size_t insert(const std::vector<Vec3>& points_W);
+  // Drops cells whose centre is farther than radius_m from center_W.
+  void crop(const Vec3& center_W, double radius_m);
+
+  // Nearest map point with a valid normal within max_dist_m of q. False if none.
+  bool nearest(const Vec3& q, double max_dist_m, Vec3* point, Vec3* normal, double* sq_dist_m2) const;
+
+ private:
+  struct Cell {
+    std::vector<Vec3> points;
+    std::vector<Vec3> normals;  // zero when the neighbourhood was too small for a normal
+  };
+  // Up to k nearest map points within max_dist_m (closest first); returns the count.
+  std::size_t knn(const Vec3& q, std::size_t k, double max_dist_m, Vec3* points, double* sq_dists) const;
+  template <class Visit>
+  void visit_rings(const Vec3& q, double max_dist_m, Visit&& visit) const;
+
+  LocalMapConfig cfg_;
+  double inv_cell_;
+  std::unordered_map<std::uint64_t, Cell, VoxelKeyHash> cells_;
+  std::size_t n_points_ = 0;
+};
+
+}  // namespace raydar

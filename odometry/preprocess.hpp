@@ -1,0 +1,36 @@
+#pragma once
+// Scan preprocessing shared by every scan matcher (KISS-ICP `Preprocessing`/`VoxelUtils` pattern;
+// the 4DRadarSLAM preprocessing nodelet's order: range crop → voxel grid → radius outlier removal).
+// Free functions over contiguous points; all outputs are deterministic functions of the input.
+#include <cstdint>
+#include <vector>
+
+#include "sim/types.hpp"
+
+namespace raydar {
+
+struct PreprocessConfig {
+  double min_range_m = 0.0;        // keep points with min_range_m ≤ ‖p‖ ≤ max_range_m (sensor frame)
+  double max_range_m = 1e9;
+  double voxel_m = 0.0;            // voxel-grid centroid downsampling; 0 = off
+  double outlier_radius_m = 0.0;   // radius outlier removal; 0 = off
+  int outlier_min_neighbors = 1;   // a point needs this many other points within outlier_radius_m
+};
+
+std::vector<Vec3> crop_range(const std::vector<Vec3>& points, double min_range_m, double max_range_m);
+
+// One point per occupied voxel of side voxel_m: the centroid of the voxel's points (PCL VoxelGrid
+// semantics). Output is ordered by voxel key, so it does not depend on hash-table layout.
+std::vector<Vec3> voxel_downsample(const std::vector<Vec3>& points, double voxel_m);
+
+// Drops points with fewer than min_neighbors other points within radius_m (PCL RadiusOutlierRemoval).
+std::vector<Vec3> remove_radius_outliers(const std::vector<Vec3>& points, double radius_m, int min_neighbors);
+
+// crop_range → voxel_downsample → remove_radius_outliers, each skipped when switched off.
+std::vector<Vec3> preprocess(const std::vector<Vec3>& points, const PreprocessConfig& cfg);
+
+// Integer voxel coordinates packed into 64 bits (21 bits per axis, offset so negatives pack):
+// covers ±2²⁰ voxels per axis, i.e. ±105 km at 0.1 m.
+std::uint64_t pack_voxel(std::int64_t ix, std::int64_t iy, std::int64_t iz);
+
+}  // namespace raydar

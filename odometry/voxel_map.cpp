@@ -1,0 +1,59 @@
+#include "odometry/voxel_map.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+
+namespace raydar {
+
+GaussianVoxelMap::GaussianVoxelMap(const std::vector<Vec3>& points, const NdtMapConfig& cfg)
+    : cfg_(cfg), inv_res_(1.0 / cfg.resolution_m) {
+  // Sort points by voxel so each voxel's moments are accumulated in one pass, in a fixed order.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) keyed[i] = {voxel_key(voxel_of(points[i], inv_res_)), static_cast<std::uint32_t>(i)};
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t i = 0; i < keyed.size();) {
+    std::size_t j = i;
+    while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
+    const int n = static_cast<int>(j - i);
+    if (n >= cfg.min_points_per_voxel) {
+      const Vec3 origin = points[keyed[i].second];
+      Vec3 sum = Vec3::Zero();
+      Mat3 second = Mat3::Zero();
+      for (std::size_t k = i; k < j; ++k) {
+        const Vec3 d = points[keyed[k].second] - origin;
+        sum += d;
+        second.noalias() += d * d.transpose();
+      }
+      const Vec3 mean_d = sum / n;
+      // Unbiased sample covariance, as PCL's VoxelGridCovariance.
+      Mat3 cov = (second - n * mean_d * mean_d.transpose()) / (n - 1);
+      Eigen::SelfAdjointEigenSolver<Mat3> es;
+      es.computeDirect(cov);
+      Vec3 ev = es.eigenvalues();
+      const double floor_ev = cfg.min_eigenvalue_ratio * ev(2);
+      if (ev(2) > 0.0) {
+        for (int a = 0; a < 3; ++a) ev(a) = std::max(ev(a), floor_ev);
+        GaussianVoxel v;
+        v.mean = origin + mean_d;
+        v.inv_cov = es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+        v.count = n;
+        index_.emplace(keyed[i].first, static_cast<std::uint32_t>(voxels_.size()));
+        voxels_.push_back(v);
+      }
+    }
+    i = j;
+  }
+}
+
+int GaussianVoxelMap::direct7(const Vec3& q, const GaussianVoxel** out) const {
+  static constexpr std::array<std::array<int, 3>, 7> kOffsets{{{0, 0, 0}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
+  const VoxelCoord c = voxel_of(q, inv_res_);
+  int n = 0;
+  for (const auto& o : kOffsets) {
+    const auto it = index_.find(voxel_key(c + VoxelCoord(o[0], o[1], o[2])));
+    if (it != index_.end()) out[n++] = &voxels_[it->second];
+  }
+  return n;
+}
+
+}  // namespace raydar
