@@ -132,12 +132,25 @@ std::string ConfigNode::where(std::string_view key) const {
     // The key as the user wrote it.
     YAML::Node u = doc_->root;
     bool found = true;
-    for (const auto& part : split_path(kp)) {
+    for (const auto& part_in : split_path(kp)) {
+      std::string part = part_in;
+      long idx = -1;
+      if (const auto b = part.find('['); b != std::string::npos) {
+        idx = std::stol(part.substr(b + 1));
+        part = part.substr(0, b);
+      }
       if (!u || !u.IsMap() || !u[part].IsDefined()) {
         found = false;
         break;
       }
       u.reset(u[part]);
+      if (idx >= 0) {
+        if (!u.IsSequence() || std::size_t(idx) >= u.size()) {
+          found = false;
+          break;
+        }
+        u.reset(u[std::size_t(idx)]);
+      }
     }
     if (found && u.Mark().line >= 0) return user_file + ":" + std::to_string(u.Mark().line + 1);
   }
@@ -258,6 +271,31 @@ std::int64_t ConfigNode::get_int_in(std::string_view key, std::int64_t fallback,
   return v;
 }
 
+std::vector<ConfigNode> ConfigNode::section_list(std::string_view key) const {
+  YAML::Node n = lookup(key);
+  std::vector<ConfigNode> out;
+  if (!n.IsDefined() || n.IsNull()) return out;
+  if (!n.IsSequence()) fail(key, "expected a list of sections");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string p = key_path(key) + "[" + std::to_string(i) + "]";
+    if (!n[i].IsMap()) throw UsageError(where(key) + ": " + p + ": expected a section (a map of keys)");
+    if (doc_) doc_->read.insert(p);
+    ConfigNode c(doc_, n[i], p);
+    c.preset_file_ = preset_file_;
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::string ConfigNode::get_yaml(std::string_view key) const {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return "";
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter em;
+  em << YAML::Flow << n;
+  return em.c_str();
+}
+
 std::string ConfigNode::get_enum(std::string_view key, const std::string& fallback,
                                  const std::vector<std::string>& allowed) const {
   const std::string v = get<std::string>(key, fallback);
@@ -361,6 +399,12 @@ void Config::check_unused(const std::vector<std::string>& except) const {
         if (o != doc_->origin.end()) loc = o->second;
         else if (it->first.Mark().line >= 0) loc += ":" + std::to_string(it->first.Mark().line + 1);
         unused.push_back(loc + ": unknown key '" + kp + "'");
+        continue;
+      }
+      if (it->second.IsSequence()) {
+        for (std::size_t i = 0; i < it->second.size(); ++i)
+          if (it->second[i].IsMap() && doc_->read.count(kp + "[" + std::to_string(i) + "]"))
+            walk(it->second[i], kp + "[" + std::to_string(i) + "]");
         continue;
       }
       walk(it->second, kp);

@@ -51,6 +51,11 @@ class ConfigNode {
   // A number in [lo, hi].
   double get_in(std::string_view key, double fallback, double lo, double hi) const;
   std::int64_t get_int_in(std::string_view key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const;
+  // A list of sections (`key: [{...}, {...}]`); element i has the path "key[i]".
+  std::vector<ConfigNode> section_list(std::string_view key) const;
+  // The value of `key` as YAML text (a scalar as written, a list or map in flow style), for
+  // passing on as a `--set` override; "" when absent.
+  std::string get_yaml(std::string_view key) const;
   // One of `allowed`.
   std::string get_enum(std::string_view key, const std::string& fallback, const std::vector<std::string>& allowed) const;
 
