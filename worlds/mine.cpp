@@ -831,7 +831,11 @@ void validate(const MineParams& p) {
   if (p.voxel_m > p.width_m / 6) throw WorldParamError("voxel_m", "must be ≤ width_m / 6 to resolve the tunnel");
   if (p.wall_noise_m >= 0.25 * p.width_m) throw WorldParamError("wall_noise_m", "must be < width_m / 4");
   if (p.node_jitter_m > 0.2 * p.spacing_m) throw WorldParamError("node_jitter_m", "must be ≤ spacing_m / 5");
-  material_by_name(p.wall_material);
+  try {
+    material_by_name(p.wall_material);
+  } catch (const UsageError& e) {
+    throw WorldParamError("wall_material", e.what());
+  }
 }
 
 }  // namespace

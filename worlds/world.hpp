@@ -62,4 +62,7 @@ struct World {
   std::vector<Actor> actors;
 };
 
+// FNV-1a over the mesh, the route and the actors: same seed and parameters → same hash.
+std::uint64_t world_hash(const World& world);
+
 }  // namespace raydar

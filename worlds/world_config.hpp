@@ -1,0 +1,17 @@
+#pragma once
+// The `world:` section of a scenario → a World. Keys (all optional except `kind`):
+//   kind: mine | forest | carpark | box
+//   variant: default | short     (short: a ~300–500 m route / one car-park loop, for tests)
+//   …and each kind's parameters by their MineParams / ForestParams / CarparkParams / BoxParams
+//   names (e.g. width_m, route_length_m); defaults and ranges are listed in docs/WORLDS.md.
+// Bad values are UsageErrors naming file, line and key.
+#include <cstdint>
+
+#include "sim/config.hpp"
+#include "worlds/world.hpp"
+
+namespace raydar {
+
+World make_world(const ConfigNode& world_section, std::uint64_t seed);
+
+}  // namespace raydar
