@@ -16,6 +16,9 @@ int run(int argc, char** argv) {
     verbs.emplace_back(app.get_subcommands({})[before], std::move(a));
   };
   add(add_eval);
+  add(add_world);
+  add(add_report);
+  add(add_drive);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,416 @@
+#!/usr/bin/env python3
+"""Plots of a finished raydar run, drawn from its output folder alone.
+
+usage: report.py OUT [--stats] [--t-max-diff S]
+
+Reads OUT/metrics.json (method list, diverged flags, scenario name), OUT/truth.tum,
+OUT/estimates/<method>.tum and, when present, OUT/diagnostics/scans.csv and
+OUT/diagnostics/map_xy.csv. Writes OUT/plots/{trajectories,ape,rpe,speed_doppler}.png, each
+through a temporary file and a rename. With --stats it writes no plots and prints, as JSON, the
+numbers the plots show (APE RMSE, RPE medians, final drift) so they can be checked against
+metrics.json. The metric rules are evo's, as docs/METRICS.md states them.
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+# One colour per method in every figure, so a reader learns them once. ICP is red as in the study.
+METHOD_COLORS = {
+    "imu_doppler": "#1f77b4",
+    "ekf": "#2ca02c",
+    "ekf_dampened": "#bcbd22",
+    "ekf_lagcomp": "#17becf",
+    "icp": "#d62728",
+    "icp_4dof": "#ff7f0e",
+    "apdgicp": "#9467bd",
+    "apdgicp_imu_prior": "#8c564b",
+    "ndt": "#e377c2",
+}
+FALLBACK_COLORS = ["#7f7f7f", "#393b79", "#637939", "#8c6d31", "#843c39"]
+DPI = 120
+
+plt.rcParams.update({
+    "font.size": 10,
+    "axes.titlesize": 11,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "legend.fontsize": 9,
+    "legend.framealpha": 0.9,
+})
+
+
+class ReportError(Exception):
+    pass
+
+
+def color_of(method, index):
+    return METHOD_COLORS.get(method, FALLBACK_COLORS[index % len(FALLBACK_COLORS)])
+
+
+# ---------------------------------------------------------------------------------------------
+# Trajectories and evo's metric rules (docs/METRICS.md)
+
+def read_tum(path):
+    """Returns (t[N], p[N,3], q[N,4] as qx qy qz qw)."""
+    try:
+        data = np.loadtxt(path, comments="#", ndmin=2)
+    except (OSError, ValueError) as e:
+        raise ReportError(f"{path}: {e}")
+    if data.size == 0:
+        data = data.reshape(0, 8)
+    if data.shape[1] != 8:
+        raise ReportError(f"{path}: expected 8 columns (t x y z qx qy qz qw), found {data.shape[1]}")
+    q = data[:, 4:8]
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    return data[:, 0], data[:, 1:4], q
+
+
+def quat_to_rot(q):
+    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    R = np.empty((len(q), 3, 3))
+    R[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    R[:, 0, 1] = 2 * (x * y - z * w)
+    R[:, 0, 2] = 2 * (x * z + y * w)
+    R[:, 1, 0] = 2 * (x * y + z * w)
+    R[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    R[:, 1, 2] = 2 * (y * z - x * w)
+    R[:, 2, 0] = 2 * (x * z - y * w)
+    R[:, 2, 1] = 2 * (y * z + x * w)
+    R[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    return R
+
+
+def rot_angle_deg(R):
+    """Angle of each rotation matrix; atan2 form stays accurate near 0 and pi."""
+    cos = (np.trace(R, axis1=1, axis2=2) - 1.0) / 2.0
+    vee = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], axis=1)
+    sin = np.linalg.norm(vee, axis=1) / 2.0
+    return np.degrees(np.arctan2(sin, cos))
+
+
+def associate(ref, est, max_diff):
+    """evo's nearest-stamp association: the shorter trajectory's stamps drive (the estimate when
+    both are equally long); ties go to the earlier pose. Returns index arrays (i_ref, i_est)."""
+    t_ref, t_est = ref[0], est[0]
+    est_longer = len(t_est) > len(t_ref)
+    t_long, t_short = (t_est, t_ref) if est_longer else (t_ref, t_est)
+    if len(t_long) == 0 or len(t_short) == 0:
+        return np.zeros(0, int), np.zeros(0, int)
+    k = np.searchsorted(t_long, t_short, side="left")
+    lo = np.clip(k - 1, 0, len(t_long) - 1)
+    hi = np.clip(k, 0, len(t_long) - 1)
+    gap_lo = np.abs(t_long[lo] - t_short)
+    gap_hi = np.abs(t_long[hi] - t_short)
+    best = np.where(gap_hi < gap_lo, hi, lo)
+    gap = np.minimum(gap_lo, gap_hi)
+    keep = gap <= max_diff
+    i_short = np.nonzero(keep)[0]
+    i_long = best[keep]
+    return (i_short, i_long) if est_longer else (i_long, i_short)
+
+
+def origin_align(p_ref0, R_ref0, p_est, R_est):
+    """Left-multiplies the estimate by P_ref,0 · P_est,0⁻¹ so the first poses coincide."""
+    R_T = R_ref0 @ R_est[0].T
+    t_T = p_ref0 - R_T @ p_est[0]
+    return p_est @ R_T.T + t_T, np.einsum("ij,njk->nik", R_T, R_est)
+
+
+def consecutive_pairs_m(p, delta):
+    """evo's consecutive metre pairs: the first pose where the running path reaches delta is
+    recorded and the running path reset (overshoot discarded); consecutive records pair up."""
+    steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    ids = []
+    path = 0.0
+    for i, d in enumerate(steps, start=1):
+        path += d
+        if path >= delta:
+            ids.append(i)
+            path = 0.0
+    ids = np.asarray(ids, dtype=int)
+    return ids[:-1], ids[1:]
+
+
+def rpe(p_ref, R_ref, p_est, R_est, s_ref, delta):
+    """RPE on pairs from the reference: E = (Q_i⁻¹ Q_j)⁻¹ (P_i⁻¹ P_j); translation as % of the
+    pair's reference path, rotation angle in deg."""
+    i, j = consecutive_pairs_m(p_ref, delta)
+    if len(i) == 0:
+        return np.zeros(0), np.zeros(0)
+    Ri, Rj, Si, Sj = R_ref[i], R_ref[j], R_est[i], R_est[j]
+    Q_R = np.einsum("nji,njk->nik", Ri, Rj)
+    Q_t = np.einsum("nji,nj->ni", Ri, p_ref[j] - p_ref[i])
+    P_R = np.einsum("nji,njk->nik", Si, Sj)
+    P_t = np.einsum("nji,nj->ni", Si, p_est[j] - p_est[i])
+    E_R = np.einsum("nji,njk->nik", Q_R, P_R)
+    E_t = np.einsum("nji,nj->ni", Q_R, P_t - Q_t)
+    length = s_ref[j] - s_ref[i]
+    ok = length > 0
+    trans_pct = 100.0 * np.linalg.norm(E_t, axis=1)[ok] / length[ok]
+    return trans_pct, rot_angle_deg(E_R)
+
+
+def evaluate(truth, est, max_diff):
+    """Everything the plots need for one method, on the associated, origin-aligned poses."""
+    ir, ie = associate(truth, est, max_diff)
+    if len(ir) < 2:
+        return None
+    t = truth[0][ir]
+    p_ref, R_ref = truth[1][ir], quat_to_rot(truth[2][ir])
+    p_est, R_est = est[1][ie], quat_to_rot(est[2][ie])
+    p_est, R_est = origin_align(p_ref[0], R_ref[0], p_est, R_est)
+    s_ref = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p_ref, axis=0), axis=1))])
+    ape = np.linalg.norm(p_est - p_ref, axis=1)
+    r1 = rpe(p_ref, R_ref, p_est, R_est, s_ref, 1.0)
+    r10 = rpe(p_ref, R_ref, p_est, R_est, s_ref, 10.0)
+    drift = 100.0 * ape[-1] / s_ref[-1] if s_ref[-1] > 0 else 0.0
+    return {"t": t, "p_est": p_est, "ape": ape, "rpe_1m": r1, "rpe_10m": r10, "final_drift_pct": drift}
+
+
+# ---------------------------------------------------------------------------------------------
+# Inputs
+
+def read_csv_columns(path, required):
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        try:
+            header = next(reader)
+        except StopIteration:
+            raise ReportError(f"{path}: empty file, expected a header with {','.join(required)}")
+        missing = [c for c in required if c not in header]
+        if missing:
+            raise ReportError(f"{path}: header lacks column(s) {', '.join(missing)} (has {','.join(header)})")
+        cols = {c: header.index(c) for c in required}
+        rows = []
+        for line, row in enumerate(reader, start=2):
+            if not row:
+                continue
+            try:
+                rows.append([float(row[cols[c]]) for c in required])
+            except (ValueError, IndexError):
+                raise ReportError(f"{path}:{line}: expected numbers in columns {','.join(required)}")
+    data = np.asarray(rows, dtype=float).reshape(-1, len(required))
+    return {c: data[:, k] for k, c in enumerate(required)}
+
+
+def load_run(out, max_diff):
+    metrics_path = os.path.join(out, "metrics.json")
+    try:
+        with open(metrics_path) as f:
+            metrics = json.load(f)
+    except OSError as e:
+        raise ReportError(f"{metrics_path}: cannot read ({e.strerror})")
+    except json.JSONDecodeError as e:
+        raise ReportError(f"{metrics_path}:{e.lineno}: not valid JSON ({e.msg})")
+    methods = metrics.get("methods")
+    if not isinstance(methods, dict):
+        raise ReportError(f"{metrics_path}: key 'methods' missing or not an object")
+    truth = read_tum(os.path.join(out, "truth.tum"))
+    if len(truth[0]) < 2:
+        raise ReportError(f"{os.path.join(out, 'truth.tum')}: fewer than 2 poses")
+    runs = []
+    for k, (mid, m) in enumerate(methods.items()):
+        path = os.path.join(out, "estimates", mid + ".tum")
+        if not os.path.exists(path):
+            print(f"report.py: {path} missing, {mid} left out of the plots", file=sys.stderr)
+            continue
+        res = evaluate(truth, read_tum(path), max_diff)
+        if res is None:
+            print(f"report.py: {path}: fewer than 2 poses match truth.tum within {max_diff} s, "
+                  f"{mid} left out of the plots", file=sys.stderr)
+            continue
+        res.update(id=mid, diverged=bool(m.get("diverged", False)), color=color_of(mid, k))
+        runs.append(res)
+    return metrics, truth, runs
+
+
+# ---------------------------------------------------------------------------------------------
+# Figures
+
+def save(fig, out, name):
+    plots = os.path.join(out, "plots")
+    os.makedirs(plots, exist_ok=True)
+    final = os.path.join(plots, name)
+    tmp = os.path.join(plots, "." + name + ".tmp")
+    # No Software/date metadata: same inputs give byte-identical files.
+    fig.savefig(tmp, dpi=DPI, format="png", bbox_inches="tight", metadata={"Software": None})
+    plt.close(fig)
+    os.replace(tmp, final)
+    return final
+
+
+def label_of(run):
+    return run["id"] + (" (diverged)" if run["diverged"] else "")
+
+
+def plot_trajectories(out, title, truth, runs, map_xy):
+    fig, ax = plt.subplots(figsize=(8.5, 7))
+    # Limits from the truth and the methods that kept track: a diverged estimate must not shrink
+    # the picture of everything else to a dot.
+    xy = [truth[1][:, :2]] + [r["p_est"][:, :2] for r in runs if not r["diverged"]]
+    allxy = np.concatenate(xy)
+    lo, hi = allxy.min(axis=0), allxy.max(axis=0)
+    margin = 0.08 * max(hi[0] - lo[0], hi[1] - lo[1], 1.0)
+    lo, hi = lo - margin, hi + margin
+    if map_xy is not None and len(map_xy["x"]):
+        inside = ((map_xy["x"] >= lo[0]) & (map_xy["x"] <= hi[0]) & (map_xy["y"] >= lo[1]) & (map_xy["y"] <= hi[1]))
+        ax.scatter(map_xy["x"][inside], map_xy["y"][inside], s=0.6, c="0.72", lw=0, rasterized=True,
+                   label="map", zorder=1)
+    for r in runs:
+        ax.plot(r["p_est"][:, 0], r["p_est"][:, 1], color=r["color"], lw=1.3,
+                ls=":" if r["diverged"] else "-", label=label_of(r), zorder=3)
+    ax.plot(truth[1][:, 0], truth[1][:, 1], "k--", lw=1.4, label="truth", zorder=4)
+    ax.plot(truth[1][0, 0], truth[1][0, 1], "ko", ms=6, zorder=5)
+    ax.annotate("start", truth[1][0, :2], xytext=(6, 6), textcoords="offset points")
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x east [m]")
+    ax.set_ylabel("y north [m]")
+    ax.set_title(f"{title}: top-down trajectories (origin-aligned)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), markerscale=8)
+    return save(fig, out, "trajectories.png")
+
+
+def plot_ape(out, title, runs):
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    for r in runs:
+        ax.plot(r["t"], r["ape"], color=r["color"], lw=1.2, ls=":" if r["diverged"] else "-", label=label_of(r))
+    kept = [r["ape"].max() for r in runs if not r["diverged"]]
+    if kept and any(r["diverged"] for r in runs):
+        ax.set_ylim(0, 1.3 * max(max(kept), 1e-3))
+    else:
+        ax.set_ylim(bottom=0)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("APE translation [m]")
+    ax.set_title(f"{title}: absolute position error (origin-aligned)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    return save(fig, out, "ape.png")
+
+
+def violin_panel(ax, runs, key, component, ylabel, title):
+    data = [r[key][component] for r in runs]
+    pos = np.arange(1, len(runs) + 1)
+    nonempty = [k for k, d in enumerate(data) if len(d) > 0]
+    if nonempty:
+        parts = ax.violinplot([data[k] for k in nonempty], positions=pos[nonempty], widths=0.8,
+                              showmedians=True, showextrema=False)
+        for body, k in zip(parts["bodies"], nonempty):
+            body.set_facecolor(runs[k]["color"])
+            body.set_edgecolor(runs[k]["color"])
+            body.set_alpha(0.55)
+        parts["cmedians"].set_color("k")
+    # Axis limit from methods that kept track, so their shapes stay readable.
+    kept = [np.percentile(data[k], 99) for k in nonempty if not runs[k]["diverged"]]
+    top = 1.2 * max(kept) if kept else None
+    if top is not None and top > 0:
+        ax.set_ylim(0, top)
+    else:
+        ax.set_ylim(bottom=0)
+    ymax = ax.get_ylim()[1]
+    for k in nonempty:
+        med = float(np.median(data[k]))
+        # The study prints each median in the plot; a median above the axis is written at the top.
+        above = med > 0.93 * ymax
+        ax.annotate(f"{med:.3g}" + (" \u2191" if above else ""), (pos[k], min(med, 0.93 * ymax)), xytext=(0, 4),
+                    textcoords="offset points", ha="center", fontsize=8)
+    ax.set_xticks(pos)
+    ax.set_xticklabels([r["id"] for r in runs], rotation=35, ha="right")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+
+
+def plot_rpe(out, title, runs):
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), constrained_layout=True)
+    for col, (key, step) in enumerate((("rpe_1m", "1 m"), ("rpe_10m", "10 m"))):
+        violin_panel(axes[0, col], runs, key, 0, "translation [% of step]", f"RPE {step}: translation")
+        violin_panel(axes[1, col], runs, key, 1, "rotation [deg]", f"RPE {step}: rotation")
+    fig.suptitle(f"{title}: relative pose error, pairs every 1 m and 10 m of truth path (medians printed)")
+    return save(fig, out, "rpe.png")
+
+
+def plot_speed_doppler(out, title, scans):
+    t = scans["t_meas"]
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True, constrained_layout=True)
+    axes[0].plot(t, scans["speed_mps"], color="k", lw=1.0)
+    axes[0].set_ylabel("speed [m/s]")
+    axes[0].set_ylim(bottom=0)
+    axes[0].set_title(f"{title}: vehicle speed, Doppler noise and points per scan")
+    axes[1].plot(t, scans["doppler_noise_rms_mps"], color="#1f77b4", lw=1.0)
+    axes[1].set_ylabel("Doppler noise RMS [m/s]")
+    axes[1].set_ylim(bottom=0)
+    axes[2].plot(t, scans["points"], color="0.25", lw=1.0, label="points")
+    axes[2].plot(t, scans["ghosts"], color="#d62728", lw=1.0, label="ghosts")
+    axes[2].plot(t, scans["clutter"], color="#ff7f0e", lw=1.0, label="clutter")
+    axes[2].set_ylabel("per scan")
+    axes[2].set_ylim(bottom=0)
+    axes[2].set_xlabel("time [s]")
+    axes[2].legend(loc="center right", ncol=3)
+    return save(fig, out, "speed_doppler.png")
+
+
+# ---------------------------------------------------------------------------------------------
+
+def median_or_none(v):
+    return float(np.median(v)) if len(v) else None
+
+
+def main(argv):
+    args = [a for a in argv if not a.startswith("--")]
+    stats_only = "--stats" in argv
+    max_diff = 0.01
+    if "--t-max-diff" in argv:
+        k = argv.index("--t-max-diff")
+        try:
+            max_diff = float(argv[k + 1])
+        except (IndexError, ValueError):
+            raise ReportError("--t-max-diff needs a number of seconds")
+        args.remove(argv[k + 1])
+    if len(args) != 1:
+        raise ReportError("usage: report.py OUT [--stats] [--t-max-diff S]")
+    out = args[0]
+    metrics, truth, runs = load_run(out, max_diff)
+    if stats_only:
+        stats = {r["id"]: {
+            "final_drift_pct": r["final_drift_pct"],
+            "ape_rmse_m": float(np.sqrt(np.mean(r["ape"] ** 2))),
+            "rpe_1m_trans_pct_median": median_or_none(r["rpe_1m"][0]),
+            "rpe_1m_rot_deg_median": median_or_none(r["rpe_1m"][1]),
+            "rpe_10m_trans_pct_median": median_or_none(r["rpe_10m"][0]),
+            "rpe_10m_rot_deg_median": median_or_none(r["rpe_10m"][1]),
+        } for r in runs}
+        json.dump(stats, sys.stdout, indent=1)
+        print()
+        return 0
+    title = str(metrics.get("scenario", os.path.basename(os.path.normpath(out))))
+    map_path = os.path.join(out, "diagnostics", "map_xy.csv")
+    map_xy = read_csv_columns(map_path, ["x", "y"]) if os.path.exists(map_path) else None
+    plot_trajectories(out, title, truth, runs, map_xy)
+    if runs:
+        plot_ape(out, title, runs)
+        plot_rpe(out, title, runs)
+    scans_path = os.path.join(out, "diagnostics", "scans.csv")
+    if os.path.exists(scans_path):
+        scans = read_csv_columns(scans_path, ["t_meas", "points", "speed_mps", "doppler_noise_rms_mps", "ghosts", "clutter"])
+        if len(scans["t_meas"]):
+            plot_speed_doppler(out, title, scans)
+    else:
+        print(f"report.py: {scans_path} missing, no speed/Doppler plot", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except ReportError as e:
+        print(f"report.py: error: {e}", file=sys.stderr)
+        sys.exit(1)
