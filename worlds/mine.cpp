@@ -769,19 +769,7 @@ Route make_route(const MineParams& p, const Plan& plan, Rng& rng) {
   }
   const std::vector<PathSample> path = fillet_path(corners, radius, p.route_spacing_m);
   Route route;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    PathSample s = path[i];
-    if (s.s_m > p.route_length_m + 1e-9) {
-      // End exactly at route_length_m, on the way to this sample.
-      const PathSample& prev = path[i - 1];
-      if (p.route_length_m - prev.s_m < 1e-6) break;
-      const double t = (p.route_length_m - prev.s_m) / (s.s_m - prev.s_m);
-      s.xy = prev.xy + t * (s.xy - prev.xy);
-      s.leg_u_m = prev.leg_u_m + t * (s.leg_u_m - prev.leg_u_m);
-      if (prev.leg != s.leg || prev.corner != s.corner) break;  // across a piece boundary: end at the previous sample
-      s.s_m = p.route_length_m;
-      i = path.size();
-    }
+  for (const PathSample& s : path) {
     RoutePoint rp;
     double z = 0.0, speed = p.cruise_speed_mps;
     if (s.leg >= 0) {
@@ -802,6 +790,18 @@ Route make_route(const MineParams& p, const Plan& plan, Rng& rng) {
     rp.p_W = Vec3(s.xy.x(), s.xy.y(), z);
     rp.target_speed_mps = speed;
     route.points.push_back(rp);
+  }
+  // Cut at route_length_m measured in 3-D (declines add a little to the plan length).
+  double s3 = 0.0;
+  for (std::size_t i = 1; i < route.points.size(); ++i) {
+    const double ds = (route.points[i].p_W - route.points[i - 1].p_W).norm();
+    if (s3 + ds >= p.route_length_m - 1e-9) {
+      const double t = (p.route_length_m - s3) / ds;
+      route.points[i].p_W = route.points[i - 1].p_W + t * (route.points[i].p_W - route.points[i - 1].p_W);
+      route.points.resize(t < 1e-6 ? i : i + 1);
+      break;
+    }
+    s3 += ds;
   }
   route.points.front().stop = true;
   route.points.front().stop_s = p.start_standstill_s;
