@@ -1,0 +1,176 @@
+#pragma once
+// Radar-inertial error-state EKF: the ekf-rio equivalent (Doer & Trommer, MFI 2020;
+// reference/reve_rio.md §2) and our late-scan compensation.
+//
+// State (nominal): p_W, v_W, q_W_S of the IMU frame S, accelerometer bias b_a, gyro bias b_g.
+// Error state δx = [δp, δv, δθ, δb_a, δb_g] (15), with the true state p = p̂ + δp, v = v̂ + δv,
+// R = Exp(δθ) R̂ (attitude error in the world frame, as OdometryEstimate::P expects), b = b̂ + δb.
+// Radar extrinsics come from /tf_static and are not estimated (ekf-rio estimates them; with a
+// simulated, exact calibration they add nothing but states).
+//
+// Propagation: strapdown on raw IMU samples (trapezoidal rates between consecutive samples),
+// Φ to second order, Q_d = σ²·dt for white noise and bias random walks (the standard
+// discretisation; ekf-rio divides the bias terms by dt, see docs/ODOMETRY_DOPPLER.md).
+// Update: the radar ego-velocity z = v_R with REVE's covariance, predicted as
+//   h = R_R_S (R_W_Sᵀ v_W + (ω_m − b_g) × t_S_R),
+// with correct Jacobians (H_bg = +R_R_S [t_S_R]×; ekf-rio has the opposite sign), a χ²(3) gate,
+// and the Joseph-form covariance update.
+//
+// Timing modes (when and where a scan is fused; its stamp τ = stamp + stamp_offset_s):
+//   arrival  fused on arrival, as if measured at the filter's current time (ekf-rio without a
+//            trigger: what the study ran). Late scans are fused ~latency late.
+//   stamp    stochastic clone at τ taken from the IMU-rate history (what ekf-rio's trigger clone
+//            would have been), updated, the correction carried to now through the clone's cross-
+//            covariance Φ(now, τ) P(τ). Linear transfer; the history is not rewritten.
+//   lagcomp  ours: roll back to τ in the history, update there, re-propagate the nominal state and
+//            covariance through the buffered IMU samples to now (re-linearised).
+#include <cstddef>
+#include <deque>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "odometry/ego_velocity.hpp"
+#include "odometry/imu_history.hpp"
+#include "odometry/method.hpp"
+#include "sim/rng.hpp"
+
+namespace raydar {
+
+using Mat15 = Eigen::Matrix<double, 15, 15>;
+using Vec15 = Eigen::Matrix<double, 15, 1>;
+
+enum class EkfTiming { kArrival, kStamp, kLagComp };
+const char* to_string(EkfTiming t);
+
+struct EkfConfig {
+  std::string id = "ekf";
+  EgoVelocityConfig ego;
+  EkfTiming timing = EkfTiming::kArrival;
+  double stamp_offset_s = 0.0;    // τ = scan.stamp + stamp_offset_s
+  double history_s = 1.0;         // stamp / lagcomp: IMU-rate history kept (scans older are fused on arrival)
+
+  // --- Static initialisation (ekf-rio §2.5): mean specific force → roll, pitch; mean rate → b_g.
+  double init_duration_s = 10.0;  // T_init; ends early when a scan shows motion
+  double init_min_s = 0.5;        // least standstill data for an early end
+  // REVE reports zero velocity below 5 cm/s, so the last "still" scans may already see the start
+  // of a drive-off; the IMU samples of this final stretch are left out of the averages.
+  double init_standstill_margin_s = 0.5;
+  double yaw_0_deg = 0.0;         // initial heading of the body x axis
+  bool init_yaw_from_ahrs = false;  // heading from the AHRS orientation instead of yaw_0_deg
+  bool calibrate_gyro_bias = true;
+  double gravity_mps2 = kGravity;   // ekf-rio uses 9.81
+
+  // --- IMU noise, continuous-time densities. White noise: the ekf-rio yaml values (noise_psd_a
+  // 0.03 m/s²·√s, noise_psd_w 0.2 °/s·√s). Bias random walks: the yaml's 1e-5 under its σ²/dt
+  // discretisation at 400 Hz re-expressed as standard σ_c²·dt densities (σ_c = σ/dt = 4e-3).
+  double accel_noise_density = 0.03;        // m/s²/√Hz
+  double gyro_noise_density_deg = 0.2;      // °/s/√Hz
+  double accel_bias_random_walk = 4e-3;     // m/s³/√Hz
+  double gyro_bias_random_walk_deg = 4e-3;  // °/s²/√Hz
+
+  // --- Initial standard deviations (the static init is exact to the IMU's noise; ekf-rio's yaml
+  // uses zeros, which makes P singular, so we use small floors).
+  double sigma0_p_m = 1e-3;
+  double sigma0_v_mps = 0.02;
+  double sigma0_roll_pitch_deg = 0.2;
+  double sigma0_yaw_deg = 0.01;
+  double sigma0_accel_bias_mps2 = 0.02;  // ekf-rio yaml
+  double sigma0_gyro_bias_deg = 0.01;    // °/s
+
+  // --- Radar update.
+  double measurement_sigma_scale = 1.0;  // R = scale² · P_R; ekf_dampened inflates it
+  bool full_measurement_covariance = false;  // ekf-rio: diagonal of REVE's sigmas; x-rio: full
+  bool lever_arm_uses_gyro = true;       // ekf-rio use_w
+  double outlier_percentile = 0.05;      // χ²(3) gate at 1 − this (7.81); ≤ 0 disables the gate
+  int max_consecutive_rejections = 16;   // then the next scan is fused ungated (re-acquire, 1 s)
+  double divergence_speed_mps = 100.0;   // |v| above this (or a non-finite state) → diverged()
+};
+
+struct EkfStats {
+  std::size_t scans = 0, accepted = 0, rejected = 0, forced = 0, ego_failed = 0;
+  std::size_t before_init = 0;   // scans seen before the static initialisation finished
+  std::size_t beyond_history = 0;  // stamp/lagcomp scans older than the history, fused on arrival
+};
+
+// Nominal navigation state of the IMU frame.
+struct NavState {
+  double t = 0.0;
+  Vec3 p_W = Vec3::Zero();
+  Vec3 v_W = Vec3::Zero();
+  Quat q_W_S = Quat::Identity();
+  Vec3 b_a = Vec3::Zero();
+  Vec3 b_g = Vec3::Zero();
+};
+
+// One strapdown step from sample a to sample b (stamps), nominal and covariance; Φ optional.
+void ekf_propagate(NavState& x, Mat15& P, const ImuSample& a, const ImuSample& b, const EkfConfig& cfg,
+                   double gravity_mps2, Mat15* Phi = nullptr);
+
+// Predicted radar velocity and its Jacobian for a state, gyro reading (S) and IMU→radar extrinsic.
+struct RadarVelocityPrediction {
+  Vec3 v_R = Vec3::Zero();
+  Eigen::Matrix<double, 3, 15> H = Eigen::Matrix<double, 3, 15>::Zero();
+};
+RadarVelocityPrediction predict_radar_velocity(const NavState& x, const Vec3& gyro_S, const Iso3& T_S_R,
+                                               bool use_gyro);
+
+class RadarInertialEkf : public OdometryMethod {
+ public:
+  explicit RadarInertialEkf(EkfConfig cfg = {}, std::uint64_t seed = 0);
+
+  std::string id() const override { return cfg_.id; }
+  void set_calibration(const Calibration& calib) override;
+  void add_imu(const ImuSample& sample) override;
+  std::optional<OdometryEstimate> add_radar(const RadarScan& scan) override;
+  bool has_covariance() const override { return true; }
+  bool diverged() const override;
+
+  bool initialized() const { return initialized_; }
+  const NavState& state() const { return x_; }
+  const Mat15& covariance() const { return P_; }
+  const EkfStats& stats() const { return stats_; }
+  const EkfConfig& config() const { return cfg_; }
+  // The body-frame estimate at the filter's current time.
+  OdometryEstimate estimate() const;
+
+ private:
+  struct Entry {  // the state after integrating `imu` (stamp = x.t)
+    ImuSample imu;
+    NavState x;
+    Mat15 P;
+    Mat15 Phi;  // from the previous entry to this one
+  };
+  // Static init from the IMU samples up to t_end (the end of the standstill); later buffered
+  // samples are then propagated.
+  void initialize(double t_end);
+  bool update(NavState& x, Mat15& P, const Vec3& gyro_S, const EgoVelocityResult& ev, bool* forced);
+  void fuse_now(const EgoVelocityResult& ev);
+  bool fuse_at(double tau, const EgoVelocityResult& ev);
+  Mat3 measurement_covariance(const EgoVelocityResult& ev) const;
+  bool gate_and_count(double gamma, bool* forced);
+
+  EkfConfig cfg_;
+  Rng rng_;
+  Calibration calib_;
+  Iso3 T_S_R_ = Iso3::Identity();
+  Iso3 T_S_B_ = Iso3::Identity();
+  double gate_ = 7.8147;
+
+  std::vector<ImuSample> init_samples_;
+  double t_still_ = std::numeric_limits<double>::quiet_NaN();  // stamp of the last zero-velocity scan
+  bool initialized_ = false;
+  NavState x_;
+  Mat15 P_ = Mat15::Identity();
+  bool have_last_ = false;
+  ImuSample last_imu_;
+  std::deque<Entry> history_;
+  int consecutive_rejections_ = 0;
+  EkfStats stats_;
+};
+
+// χ² quantile with 3 degrees of freedom: the x with P(χ²₃ ≤ x) = p.
+double chi2_3dof_quantile(double p);
+
+}  // namespace raydar
