@@ -69,12 +69,15 @@ Quat AhrsEmulator::update(const Quat& q_W_S, const Vec3& f_W) {
 // e ⟂ v̂, so the bias along the vertical stays unobserved: heading drifts with the residual bias.
 
 MahonyAhrs::MahonyAhrs(const AhrsFilterConfig& cfg, HeadingOrigin origin, double rate_hz)
-    : cfg_(cfg), origin_(origin), dt_(1.0 / rate_hz) {}
+    : cfg_(cfg), origin_(origin), dt_(1.0 / rate_hz) {
+  if (cfg.accel_lowpass_time_s > 0.0) lp_alpha_ = -std::expm1(-dt_ / cfg.accel_lowpass_time_s);
+}
 
 Quat MahonyAhrs::update(const Vec3& gyro, const Vec3& accel, const Quat& q_W_S_truth) {
-  const double fn = accel.norm();
   if (!started_) {
     started_ = true;
+    f_lp_ = accel;
+    const double fn = accel.norm();
     // Levelled from the first accelerometer sample; heading 0 or aligned to W.
     Quat q_tilt = Quat::Identity();
     if (fn > 1e-9) q_tilt = Quat::FromTwoVectors(accel / fn, Vec3::UnitZ());
@@ -89,10 +92,15 @@ Quat MahonyAhrs::update(const Vec3& gyro, const Vec3& accel, const Quat& q_W_S_t
     bias_ = init_gyro_sum_ / static_cast<double>(init_count_);
   }
 
+  // Low-pass the specific force in the rotating frame S: carry the old value through this step's
+  // rotation, then blend in the new sample. Bumps at 1–2 Hz average out; gravity does not.
+  f_lp_ = so3::exp(-(gyro - bias_) * dt_) * f_lp_;
+  f_lp_ += lp_alpha_ * (accel - f_lp_);
+  const double fn = f_lp_.norm();
   Vec3 e = Vec3::Zero();
   accel_used_ = false;
   if (fn > 1e-9) {
-    const Vec3 u = accel / fn;
+    const Vec3 u = f_lp_ / fn;
     const Vec3 v_hat = q_.conjugate() * Vec3::UnitZ();
     const double angle = std::atan2(u.cross(v_hat).norm(), u.dot(v_hat));
     const bool plausible = std::abs(fn - kGravity) <= cfg_.accel_norm_tolerance_mps2 && angle <= cfg_.accel_rejection_rad;

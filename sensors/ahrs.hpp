@@ -73,6 +73,8 @@ class MahonyAhrs {
   long init_count_ = 0;
   double rejected_s_ = 0.0;
   bool accel_used_ = false;
+  double lp_alpha_ = 1.0;
+  Vec3 f_lp_ = Vec3::Zero();  // low-passed specific force, kept in the current S frame
   Quat q_ = Quat::Identity();
   Vec3 bias_ = Vec3::Zero();
 };

@@ -80,6 +80,7 @@ void validate(const ImuConfig& c) {
   nonneg(f.ki_per_s2, "ahrs.filter.ki_per_s2");
   nonneg(f.init_time_s, "ahrs.filter.init_time_s");
   nonneg(f.init_kp_per_s, "ahrs.filter.init_kp_per_s");
+  nonneg(f.accel_lowpass_time_s, "ahrs.filter.accel_lowpass_time_s");
   positive(f.accel_rejection_rad, "ahrs.filter.accel_rejection");
   positive(f.accel_norm_tolerance_mps2, "ahrs.filter.accel_norm_tolerance_mps2");
   nonneg(f.rejection_timeout_s, "ahrs.filter.rejection_timeout_s");
@@ -127,6 +128,7 @@ ImuConfig parse_imu_config(const ConfigNode& n) {
   fi.init_time_s = f.get_in("init_time_s", fi.init_time_s, 0.0, kBig);
   fi.init_kp_per_s = f.get_in("init_kp_per_s", fi.init_kp_per_s, 0.0, kBig);
   fi.static_bias_init = f.get<bool>("static_bias_init", fi.static_bias_init);
+  fi.accel_lowpass_time_s = f.get_in("accel_lowpass_time_s", fi.accel_lowpass_time_s, 0.0, kBig);
   fi.accel_rejection_rad = f.get_in("accel_rejection_deg", fi.accel_rejection_rad / kDeg, 1e-6, 180.0) * kDeg;
   fi.accel_norm_tolerance_mps2 = f.get_in("accel_norm_tolerance_mps2", fi.accel_norm_tolerance_mps2, 1e-9, kBig);
   fi.rejection_timeout_s = f.get_in("rejection_timeout_s", fi.rejection_timeout_s, 0.0, kBig);

@@ -46,11 +46,12 @@ struct AhrsEmulatedConfig {
 // Mahony-type complementary filter without magnetometer (Mahony, Hamel & Pflimlin 2008, "explicit
 // complementary filter" with gyro-bias integral), plus acceleration rejection after Fusion (x-io).
 struct AhrsFilterConfig {
-  double kp_per_s = 0.05;            // proportional gain: tilt correction time constant 1/kp
-  double ki_per_s2 = 5e-4;           // integral gain: roll/pitch gyro-bias estimation
+  double kp_per_s = 0.1;             // proportional gain: tilt correction time constant 1/kp
+  double ki_per_s2 = 2.5e-3;         // integral gain: roll/pitch gyro-bias estimation (kp²/4)
   double init_time_s = 2.0;          // high-gain alignment window at the (standstill) start
   double init_kp_per_s = 2.0;        // gain during the alignment window
   bool static_bias_init = true;      // gyro bias = mean rate over the alignment window ("NoRotation")
+  double accel_lowpass_time_s = 0.5;   // accelerometer low-pass (rotation-compensated): removes bumps
   double accel_rejection_rad = 0.035;  // ignore the accelerometer when it disagrees by more
   double accel_norm_tolerance_mps2 = 0.5;  // … or when | |f| − g | exceeds this
   double rejection_timeout_s = 20.0;  // accept again after this long rejected

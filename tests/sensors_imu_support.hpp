@@ -60,6 +60,74 @@ inline Trajectory curvy_drive(double duration_s, double still_s = 3.0, double sa
   return Trajectory::fit(poses);
 }
 
+// A mine-like drive (DESIGN.md: tunnel network with long straights, 21 km/h average): 6 m/s on
+// straights of 100–300 m, 4 m/s through 45–90° turns of 15–25 m radius (lateral ≈ 1 m/s²), speed
+// changes as a 3 s first-order lag, ±3 % grades, 1–2 Hz roll/pitch bumps of ~0.3° and 1.5 Hz
+// vertical bumps of 1 cm. Standstill for `still_s` at both ends.
+inline Trajectory mine_drive(double duration_s, double still_s = 3.0, double sample_dt = 0.05) {
+  const double kPi = 3.14159265358979323846;
+  auto smooth = [](double x) { return x <= 0 ? 0.0 : x >= 1 ? 1.0 : x * x * x * (10 - 15 * x + 6 * x * x); };
+  struct Turn {
+    double s0, angle, radius;  // start (m along the path), signed angle (rad), radius (m)
+  };
+  std::vector<Turn> turns;
+  {
+    const double straights[] = {150, 250, 100, 300, 200, 120, 260, 180};
+    const double angles[] = {kPi / 2, -kPi / 2, kPi / 4, kPi / 2, -kPi / 4, -kPi / 2, kPi / 2, -kPi / 2};
+    const double radii[] = {20, 15, 25, 20, 25, 15, 20, 20};
+    double s = 0;
+    for (int i = 0; i < 8; ++i) {
+      s += straights[i];
+      turns.push_back({s, angles[i], radii[i]});
+      s += std::abs(angles[i]) * radii[i];
+    }
+  }
+  const double ramp_m = 6.0;  // curvature ramps in and out over 6 m (clothoid-like)
+  auto curvature = [&](double s) {
+    for (const auto& t : turns) {
+      const double len = std::abs(t.angle) * t.radius;
+      if (s > t.s0 - ramp_m / 2 && s < t.s0 + len + ramp_m / 2) {
+        const double w = smooth((s - t.s0 + ramp_m / 2) / ramp_m) * smooth((t.s0 + len + ramp_m / 2 - s) / ramp_m);
+        return w * (t.angle > 0 ? 1.0 : -1.0) / t.radius;
+      }
+    }
+    return 0.0;
+  };
+  auto envelope = [&](double t) {
+    return smooth((t - still_s) / 6.0) * smooth((duration_s - still_s - t) / 6.0);
+  };
+  auto grade = [&](double s) { return 0.03 * std::sin(2 * kPi * s / 700.0); };
+  auto bumps = [&](double t, double f, double amp) { return envelope(t) * amp * std::sin(2 * kPi * f * t); };
+
+  PoseTrajectory poses;
+  const double h = 1e-3;
+  const long n_fine = static_cast<long>(std::llround(duration_s / h));
+  const long every = static_cast<long>(std::llround(sample_dt / h));
+  double yaw = -0.4, x = 0, y = 0, z = 0, s = 0, v_cruise = 6.0;
+  for (long i = 0; i <= n_fine; ++i) {
+    const double t = i * h;
+    if (i % every == 0) {
+      StampedPose p;
+      p.t = t;
+      p.p_W = Vec3(x, y, z + bumps(t, 1.5, 0.01));
+      const double pitch = -std::atan(grade(s)) + bumps(t, 1.7, 0.005) + bumps(t, 0.9, 0.003);
+      const double roll = bumps(t, 1.1, 0.006) + bumps(t, 2.1, 0.003);
+      p.q_W_B = euler_zyx(yaw, pitch, roll);
+      poses.push_back(p);
+    }
+    const double kappa = curvature(s);
+    v_cruise += h * ((6.0 - 2.0 * std::min(1.0, std::abs(kappa) * 15.0)) - v_cruise) / 3.0;
+    const double v = envelope(t) * v_cruise;
+    const double c = 1.0 / std::sqrt(1.0 + grade(s) * grade(s));
+    x += h * v * c * std::cos(yaw);
+    y += h * v * c * std::sin(yaw);
+    z += h * v * c * grade(s);
+    yaw += h * v * kappa;
+    s += h * v;
+  }
+  return Trajectory::fit(poses);
+}
+
 // A body standing still at pose (p, q) for `duration_s`.
 inline Trajectory static_pose(double duration_s, const Quat& q_W_B, const Vec3& p_W, double sample_dt = 1.0) {
   PoseTrajectory poses;

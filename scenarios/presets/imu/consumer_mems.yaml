@@ -46,6 +46,7 @@ ahrs:
     init_time_s: 2.0
     init_kp_per_s: 2.0
     static_bias_init: true
+    accel_lowpass_time_s: 0.5          # rotation-compensated accelerometer low-pass: averages out 1–2 Hz bumps
     accel_rejection_deg: 3.0
     accel_norm_tolerance_mps2: 0.8
     rejection_timeout_s: 20.0

@@ -40,11 +40,12 @@ ahrs:
     heading_bias_gm_time_s: 600.0
     heading_arw_deg_per_rth: 0.0
   filter:
-    kp_per_s: 0.05
-    ki_per_s2: 5.0e-4
+    kp_per_s: 0.1
+    ki_per_s2: 2.5e-3
     init_time_s: 2.0
     init_kp_per_s: 2.0
     static_bias_init: true
+    accel_lowpass_time_s: 0.5          # rotation-compensated accelerometer low-pass: averages out 1–2 Hz bumps
     accel_rejection_deg: 2.0
     accel_norm_tolerance_mps2: 0.5
     rejection_timeout_s: 20.0
