@@ -17,7 +17,7 @@ gyro:
   quantisation_rps: 0.0                # float output
   range_rps: 34.9                      # ±2000 °/s full scale
 accel:
-  noise_density_mps2_rthz: 1.37e-3     # 0.14 mg/√Hz (Kalibr yaml citing the datasheet; VectorNav support: VRW 1.4e-3)
+  noise_density_mps2_rthz: 1.373e-3    # 0.14 mg/√Hz (Kalibr yaml citing the datasheet; VectorNav support: VRW 1.4e-3)
   random_walk_mps3_rthz: 5.0e-5        # VectorNav support via the same Kalibr yaml
   bias_gm_sigma_mps2: 0.0              # the random walk alone gives an Allan floor of ~30 µg (< 0.04 mg stability)
   bias_gm_time_s: 100.0                # unused while the σ is 0

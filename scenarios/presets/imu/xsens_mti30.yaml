@@ -18,7 +18,7 @@ gyro:
   quantisation_rps: 0.0                # float output after calibration: quantisation far below the noise
   range_rps: 7.854                     # ±450 °/s full scale
 accel:
-  noise_density_mps2_rthz: 5.88e-4     # 60 µg/√Hz (VRW 0.035 m/s/√h), datasheet transcription
+  noise_density_mps2_rthz: 5.884e-4    # 60 µg/√Hz (VRW 0.035 m/s/√h), datasheet transcription
   random_walk_mps3_rthz: 5.0e-6        # modelling choice: not on the datasheet; keeps the Allan floor flat to ~3000 s
   bias_gm_sigma_mps2: 2.187e-4         # GM σ whose Allan hump plus white noise is 15 µg = 1.47e-4 m/s², the in-run bias stability
   bias_gm_time_s: 100.0                # modelling choice
