@@ -1,6 +1,7 @@
 #include "odometry/registration.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 
 #include "sim/error.hpp"
@@ -19,6 +20,13 @@ namespace detail {
 
 bool solve_step(const Mat6& H, const Vec6& b, double lambda, bool four_dof, Vec6* xi) {
   xi->setZero();
+  // A Newton Hessian (NDT) may be indefinite away from the optimum: shift it to positive
+  // definite before damping (modified Newton; Nocedal & Wright §3.4), so every step descends.
+  const auto shift_of = [](const auto& A) {
+    Eigen::SelfAdjointEigenSolver<std::decay_t<decltype(A)>> es(A, Eigen::EigenvaluesOnly);
+    const double lo = es.eigenvalues()(0), hi = es.eigenvalues().tail(1)(0);
+    return lo > 1e-12 * std::max(hi, 1e-300) ? 0.0 : -lo + 1e-6 * std::max(std::abs(hi), 1e-12);
+  };
   if (four_dof) {
     // Free coordinates: ω_z (index 2) and v (3, 4, 5).
     static constexpr int kIdx[4] = {2, 3, 4, 5};
@@ -28,7 +36,7 @@ bool solve_step(const Mat6& H, const Vec6& b, double lambda, bool four_dof, Vec6
       g(r) = b(kIdx[r]);
       for (int c = 0; c < 4; ++c) A(r, c) = H(kIdx[r], kIdx[c]);
     }
-    A.diagonal().array() += lambda;
+    A.diagonal().array() += lambda + shift_of(A);
     const Eigen::LLT<Eigen::Matrix4d> llt(A);
     if (llt.info() != Eigen::Success) return false;
     const Eigen::Vector4d x = llt.solve(-g);
@@ -37,7 +45,7 @@ bool solve_step(const Mat6& H, const Vec6& b, double lambda, bool four_dof, Vec6
     return true;
   }
   Mat6 A = H;
-  A.diagonal().array() += lambda;
+  A.diagonal().array() += lambda + shift_of(A);
   const Eigen::LLT<Mat6> llt(A);
   if (llt.info() != Eigen::Success) return false;
   *xi = llt.solve(-b);

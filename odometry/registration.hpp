@@ -82,7 +82,7 @@ struct RegistrationConfig {
   bool four_dof = false;            // optimise yaw (about the target z axis) and x, y, z only
   double max_step = 0.0;            // cap on ‖ξ‖ per iteration (NDT step_size); 0 = none
   int lm_max_inner = 10;            // LM tries per iteration (fast_gicp lm_max_iterations)
-  double lm_init_lambda = 1e-6;     // initial λ relative to max diag(H)
+  double lm_init_lambda = 1e-6;     // initial λ relative to max |diag(H)|
   RobustKernel kernel;
 };
 
@@ -170,7 +170,8 @@ RegistrationResult register_scan(Factor& factor, const Iso3& T_init, const Regis
     const detail::Linearization lin = reduce_linearize(res.T);
     res.H = lin.H;
     res.cost = lin.cost;
-    if (lambda < 0.0) lambda = cfg.lm_init_lambda * std::max(lin.H.diagonal().maxCoeff(), 1e-12);
+    // λ is scaled by |H| (max |diag|): a Newton Hessian's diagonal may be negative.
+    if (lambda < 0.0) lambda = cfg.lm_init_lambda * std::max(lin.H.diagonal().cwiseAbs().maxCoeff(), 1e-12);
 
     bool accepted = false;
     Vec6 xi = Vec6::Zero();
