@@ -178,7 +178,8 @@ void render_top_png(const World& w, const std::string& path, const PreviewOption
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
-  load(GL_PROJECTION, ortho(c.x() - half_w, c.x() + half_w, c.y() - half_h, c.y() + half_h, 1.0, (hi.z() - lo.z()) + 200.0));
+  // The view transform puts the map centre on the axis, so the box is symmetric about it.
+  load(GL_PROJECTION, ortho(-half_w, half_w, -half_h, half_h, 1.0, (hi.z() - lo.z()) + 200.0));
   load(GL_MODELVIEW, look_at(Vec3(c.x(), c.y(), hi.z() + 100.0), Vec3(c.x(), c.y(), lo.z()), Vec3::UnitY()));
   const Vec3 light = Vec3(0.35, 0.45, 0.82).normalized();
   const double zspan = std::max(1.0, hi.z() - lo.z());

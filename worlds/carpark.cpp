@@ -126,8 +126,9 @@ World make_carpark(const CarparkParams& p, std::uint64_t seed) {
       add_building(mb, at(-bldg_ew + wdt * (i + 0.5), bldg_n, 0.0), wdt - 0.5, 15.0, height());
     }
     const double span_ew = north_row + Y + a + bay_d;
-    add_building(mb, at(bldg_ew, 0.5 * (north_row - Y - a - bay_d), 0.0, M_PI / 2), span_ew, 15.0, height());
-    add_building(mb, at(-bldg_ew, 0.5 * (north_row - Y - a - bay_d), 0.0, -M_PI / 2), span_ew, 15.0, height());
+    // Facades face the lot: the frame's +y (into the building) is world +x in the east, −x in the west.
+    add_building(mb, at(bldg_ew, 0.5 * (north_row - Y - a - bay_d), 0.0, -M_PI / 2), span_ew, 15.0, height());
+    add_building(mb, at(-bldg_ew, 0.5 * (north_row - Y - a - bay_d), 0.0, M_PI / 2), span_ew, 15.0, height());
   }
   // Parking bays: outer rows north and south of the route, two inner rows back to back with a
   // curbed strip between them. Cars stand perpendicular to the aisle.
