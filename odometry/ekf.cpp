@@ -383,8 +383,10 @@ std::optional<OdometryEstimate> RadarInertialEkf::add_radar(const RadarScan& sca
   const EgoVelocityResult ev = estimate_ego_velocity(scan, cfg_.ego, rng);
   if (!initialized_) {
     ++stats_.before_init;
-    if (ev.status == EgoVelocityStatus::kZeroVelocity) t_still_ = scan.stamp + cfg_.stamp_offset_s;
-    const bool moving = ev.status == EgoVelocityStatus::kOk;
+    const bool still = ev.status == EgoVelocityStatus::kZeroVelocity ||
+                       (ev.status == EgoVelocityStatus::kOk && ev.v_R.norm() <= cfg_.init_motion_speed_mps);
+    if (still) t_still_ = scan.stamp + cfg_.stamp_offset_s;
+    const bool moving = ev.status == EgoVelocityStatus::kOk && ev.v_R.norm() > cfg_.init_motion_speed_mps;
     const double t_end = std::isfinite(t_still_) ? t_still_ : (init_samples_.empty() ? 0.0 : init_samples_.back().stamp);
     const bool enough = init_samples_.size() >= 2 && t_end - init_samples_.front().stamp >= cfg_.init_min_s;
     if (!(moving && enough)) return std::nullopt;

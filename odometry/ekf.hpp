@@ -54,6 +54,7 @@ struct EkfConfig {
   // --- Static initialisation (ekf-rio §2.5): mean specific force → roll, pitch; mean rate → b_g.
   double init_duration_s = 10.0;  // T_init; ends early when a scan shows motion
   double init_min_s = 0.5;        // least standstill data for an early end
+  double init_motion_speed_mps = 0.05;  // a scan faster than this ends the standstill
   // REVE reports zero velocity below 5 cm/s, so the last "still" scans may already see the start
   // of a drive-off; the IMU samples of this final stretch are left out of the averages.
   double init_standstill_margin_s = 0.5;

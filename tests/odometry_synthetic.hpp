@@ -24,19 +24,20 @@ namespace raydar::synth {
 inline constexpr double kPi = 3.14159265358979323846;
 
 // A drive: standstill, smooth speed-up, cruise with weaving heading and bumps, slow-down,
-// standstill. Bumps are a vertical oscillation with the matching pitch (the terrain's slope)
-// and a roll wobble, all scaled by speed / cruise speed so the standstills are exactly still.
+// standstill. Heading, bumps and roll are functions of the distance travelled s, so the vehicle
+// is exactly still when its speed is zero and the bumps' pitch is the terrain's slope.
 struct DriveScript {
   double standstill_s = 3.0;        // at each end
   double ramp_s = 4.0;              // speed-up and slow-down
   double cruise_s = 20.0;
   double speed_mps = 6.0;           // the study's pickup averages 21 km/h
-  double yaw_amplitude_rad = 0.6;   // heading weave ψ = A (1 − cos(2π f t))
-  double yaw_frequency_hz = 0.05;
-  double bump_amplitude_m = 0.0;    // vertical oscillation z = A sin(2π f t)
-  double bump_frequency_hz = 1.5;
-  double roll_amplitude_rad = 0.0;
-  double grade = 0.02;              // a steady climb (dz/ds), as in a mine ramp
+  double yaw_amplitude_rad = 0.6;   // heading weave ψ = A (1 − cos(2π s / λ))
+  double yaw_wavelength_m = 120.0;
+  double bump_amplitude_m = 0.0;    // terrain z = grade·s + A sin(2π s / λ_b)
+  double bump_wavelength_m = 4.0;   // 1.5 Hz at 6 m/s
+  double roll_amplitude_rad = 0.0;  // φ = A sin(2π s / λ_r)
+  double roll_wavelength_m = 5.7;
+  double grade = 0.02;              // a steady climb, as on a mine ramp
   double sample_dt_s = 0.01;        // spacing of the analytic samples the spline is fitted to
 };
 
@@ -51,44 +52,36 @@ inline Trajectory make_drive(const DriveScript& d) {
   const double T = duration(d);
   const double h = d.sample_dt_s;
   const std::size_t n = static_cast<std::size_t>(std::llround(T / h)) + 1;
-  auto speed_factor = [&](double t) {
+  auto speed = [&](double t) {
     const double t1 = d.standstill_s, t2 = t1 + d.ramp_s, t3 = t2 + d.cruise_s, t4 = t3 + d.ramp_s;
     if (t < t1 || t > t4) return 0.0;
-    if (t < t2) return smoothstep5((t - t1) / d.ramp_s);
-    if (t < t3) return 1.0;
-    return 1.0 - smoothstep5((t - t3) / d.ramp_s);
+    if (t < t2) return d.speed_mps * smoothstep5((t - t1) / d.ramp_s);
+    if (t < t3) return d.speed_mps;
+    return d.speed_mps * (1.0 - smoothstep5((t - t3) / d.ramp_s));
   };
+  auto heading = [&](double s) { return d.yaw_amplitude_rad * (1.0 - std::cos(2 * kPi * s / d.yaw_wavelength_m)); };
   PoseTrajectory samples(n);
   // Integrate the ground track on a fine grid (midpoint rule); its accuracy does not matter,
   // because the fitted spline, not this script, is the truth.
-  double x = 0, y = 0, s = 0, z = 0;
+  double x = 0, y = 0, s = 0, t = 0;
   const int sub = 10;
-  double t = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const double tk = h * static_cast<double>(k);
     while (t < tk - 1e-12) {
       const double dt = h / sub;
-      const double tm = t + 0.5 * dt;
-      const double v = d.speed_mps * speed_factor(tm);
-      const double tmove = std::max(0.0, tm - d.standstill_s);
-      const double psi = d.yaw_amplitude_rad * (1.0 - std::cos(2 * kPi * d.yaw_frequency_hz * tmove));
+      const double v = speed(t + 0.5 * dt);
+      const double psi = heading(s + 0.5 * v * dt);
       x += v * std::cos(psi) * dt;
       y += v * std::sin(psi) * dt;
       s += v * dt;
       t += dt;
     }
-    const double f = speed_factor(tk);
-    const double tmove = std::max(0.0, tk - d.standstill_s);
-    const double psi = d.yaw_amplitude_rad * (1.0 - std::cos(2 * kPi * d.yaw_frequency_hz * tmove));
-    const double w = 2 * kPi * d.bump_frequency_hz;
-    z = d.grade * s + f * d.bump_amplitude_m * std::sin(w * tmove);
-    // Pitch follows the climb, θ = −atan(dz/ds) (body x forward, z up).
-    // The bump's slope, (dz/dt)/v = A w cos(w t) / v_cruise, faded in smoothly from standstill.
-    const double g = smoothstep5(4.0 * f);
-    const double slope = d.grade + g * d.bump_amplitude_m * w * std::cos(w * tmove) / d.speed_mps;
-    const double theta = -std::atan(slope);
-    const double phi = f * d.roll_amplitude_rad * std::sin(0.7 * w * tmove);
-    const Quat q = Eigen::AngleAxisd(psi, Vec3::UnitZ()) * Eigen::AngleAxisd(theta, Vec3::UnitY()) *
+    const double kb = 2 * kPi / d.bump_wavelength_m;
+    const double z = d.grade * s + d.bump_amplitude_m * std::sin(kb * s);
+    // Pitch follows the terrain, θ = −atan(dz/ds) (body x forward, z up).
+    const double theta = -std::atan(d.grade + d.bump_amplitude_m * kb * std::cos(kb * s));
+    const double phi = d.roll_amplitude_rad * std::sin(2 * kPi * s / d.roll_wavelength_m);
+    const Quat q = Eigen::AngleAxisd(heading(s), Vec3::UnitZ()) * Eigen::AngleAxisd(theta, Vec3::UnitY()) *
                    Eigen::AngleAxisd(phi, Vec3::UnitX());
     samples[k].t = tk;
     samples[k].p_W = Vec3(x, y, z);

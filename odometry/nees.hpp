@@ -1,0 +1,19 @@
+#pragma once
+// Normalised estimation error squared (Bar-Shalom, Li & Kirubarajan 2001, §5.4): for an estimate
+// with covariance P of [δp_W, δv_W, δθ] and the exact truth, ε = eᵀ P⁻¹ e with
+//   e = [p − p̂, v − v̂, Log(R R̂ᵀ)]   (R_true = Exp(δθ) R̂, OdometryEstimate's convention).
+// A consistent filter gives mean ε ≈ kNeesDof; much larger means its covariance cannot be trusted.
+// An evaluation helper: the caller expresses the truth in the estimate's world frame.
+#include "odometry/method.hpp"
+
+namespace raydar {
+
+inline constexpr int kNeesDof = 9;
+
+// NaN when the estimate has no covariance or P is not positive definite.
+double nees(const OdometryEstimate& est, const Vec3& p_W, const Vec3& v_W, const Quat& q_W_B);
+
+// The 9-vector e above.
+Eigen::Matrix<double, 9, 1> nees_error(const OdometryEstimate& est, const Vec3& p_W, const Vec3& v_W, const Quat& q_W_B);
+
+}  // namespace raydar

@@ -1,0 +1,318 @@
+#include "odometry/ekf.hpp"
+#include "odometry/doppler_methods.hpp"
+#include "odometry/nees.hpp"
+
+#include <gtest/gtest.h>
+
+#include "odometry_synthetic.hpp"
+
+namespace raydar {
+namespace {
+
+struct Stream {
+  synth::DriveScript script;
+  Trajectory truth;
+  Calibration calib = synth::default_calibration();
+  std::vector<ImuSample> imu;
+  std::vector<RadarScan> scans;
+};
+
+// Ideal (noise-free) or Hugin/Xsens-like streams over the scripted drive.
+Stream make_stream(bool noisy, double latency_s, double bump_m = 0.08, std::uint64_t seed = 31) {
+  Stream s;
+  s.script.bump_amplitude_m = bump_m;
+  s.script.roll_amplitude_rad = 0.03;
+  s.truth = synth::make_drive(s.script);
+  Rng rng(seed);
+  synth::ImuSpec is;
+  synth::RadarSpec rs;
+  rs.points = 300;
+  rs.latency_s = latency_s;
+  if (noisy) {
+    is.gyro_density = 0.03 * synth::kPi / 180.0;  // Xsens MTi-30
+    is.accel_density = 60e-6 * kGravity;
+    is.gyro_bias = Vec3(2e-4, -1.5e-4, 3e-4);
+    is.accel_bias = Vec3(0.01, -0.01, 0.005);
+    rs.doppler_sigma_mps = 0.03;
+    rs.angle_sigma_rad = 0.01;
+    rs.outlier_fraction = 0.1;
+  }
+  s.imu = synth::make_imu(s.truth, s.calib, is, rng);
+  s.scans = synth::make_scans(s.truth, s.calib, rs, rng);
+  return s;
+}
+
+EkfConfig config(EkfTiming timing) {
+  EkfConfig c;
+  c.timing = timing;
+  return c;
+}
+
+struct RunResult {
+  std::vector<OdometryEstimate> est;
+  std::vector<double> err;
+  double path_m = 0;
+  EkfStats stats;
+};
+
+RunResult run(const Stream& s, EkfConfig cfg) {
+  RadarInertialEkf f(cfg);
+  RunResult r;
+  r.est = synth::replay(f, s.calib, s.imu, s.scans);
+  r.err = synth::position_errors(r.est, s.truth, Iso3::Identity());
+  r.path_m = synth::path_length(s.truth, r.est.front().t, r.est.back().t);
+  r.stats = f.stats();
+  return r;
+}
+
+TEST(Ekf, ChiSquareGateMatchesTable) {
+  EXPECT_NEAR(chi2_3dof_quantile(0.95), 7.8147, 1e-4);
+  EXPECT_NEAR(chi2_3dof_quantile(0.75), 4.1083, 1e-4);
+  EXPECT_NEAR(chi2_3dof_quantile(0.99), 11.3449, 1e-4);
+}
+
+NavState random_state(Rng& rng) {
+  NavState x;
+  x.p_W = Vec3(rng.normal(), rng.normal(), rng.normal());
+  x.v_W = Vec3(5 + rng.normal(), rng.normal(), 0.3 * rng.normal());
+  x.q_W_S = so3::exp(Vec3(0.3 * rng.normal(), 0.3 * rng.normal(), 2 * rng.normal()));
+  x.b_a = 0.05 * Vec3(rng.normal(), rng.normal(), rng.normal());
+  x.b_g = 0.01 * Vec3(rng.normal(), rng.normal(), rng.normal());
+  return x;
+}
+
+NavState perturbed(NavState x, const Vec15& d) {
+  x.p_W += d.segment<3>(0);
+  x.v_W += d.segment<3>(3);
+  x.q_W_S = (so3::exp(d.segment<3>(6)) * x.q_W_S).normalized();
+  x.b_a += d.segment<3>(9);
+  x.b_g += d.segment<3>(12);
+  return x;
+}
+
+Vec15 difference(const NavState& a, const NavState& b) {  // a ⊖ b in the filter's error convention
+  Vec15 d;
+  d.segment<3>(0) = a.p_W - b.p_W;
+  d.segment<3>(3) = a.v_W - b.v_W;
+  d.segment<3>(6) = so3::log(a.q_W_S * b.q_W_S.conjugate());
+  d.segment<3>(9) = a.b_a - b.b_a;
+  d.segment<3>(12) = a.b_g - b.b_g;
+  return d;
+}
+
+TEST(Ekf, RadarVelocityJacobianMatchesFiniteDifferences) {
+  Rng rng(41);
+  const Calibration c = synth::default_calibration();
+  const Iso3 T_S_R = c.T_B_imu.inverse() * c.T_B_radar;
+  for (int trial = 0; trial < 10; ++trial) {
+    const NavState x = random_state(rng);
+    const Vec3 gyro(0.3 * rng.normal(), 0.3 * rng.normal(), 0.5 * rng.normal());
+    const RadarVelocityPrediction p = predict_radar_velocity(x, gyro, T_S_R, true);
+    const double h = 1e-6;
+    for (int k = 0; k < 15; ++k) {
+      Vec15 d = Vec15::Zero();
+      d(k) = h;
+      const Vec3 fd = (predict_radar_velocity(perturbed(x, d), gyro, T_S_R, true).v_R -
+                       predict_radar_velocity(perturbed(x, -d), gyro, T_S_R, true).v_R) / (2 * h);
+      EXPECT_LT((fd - p.H.col(k)).norm(), 1e-7) << "state " << k;
+    }
+    // The gyro-bias block is +R_R_S [t_S_R]× (ekf-rio's sign is the opposite, reference §2.3).
+    EXPECT_LT((p.H.block<3, 3>(0, 12) - T_S_R.linear().transpose() * so3::hat(T_S_R.translation())).norm(), 1e-12);
+  }
+}
+
+TEST(Ekf, PropagationJacobianMatchesFiniteDifferences) {
+  Rng rng(42);
+  EkfConfig cfg;
+  for (int trial = 0; trial < 5; ++trial) {
+    const NavState x0 = random_state(rng);
+    ImuSample a, b;
+    a.stamp = 1.0;
+    b.stamp = 1.0025;
+    a.gyro_rps = Vec3(0.2, -0.3, 0.5);
+    b.gyro_rps = Vec3(0.25, -0.2, 0.45);
+    a.accel_mps2 = Vec3(1.0, 0.5, 9.9);
+    b.accel_mps2 = Vec3(1.2, 0.4, 9.7);
+    NavState x1 = x0;
+    Mat15 P = Mat15::Identity(), Phi;
+    ekf_propagate(x1, P, a, b, cfg, kGravity, &Phi);
+    // Error-state transition: the propagated difference of two nearby states is Φ δx₀ to first
+    // order (plus the O(dt²·|ω|) terms a truncated Φ leaves out).
+    for (int k = 0; k < 15; ++k) {
+      const double h = 1e-5;
+      Vec15 d = Vec15::Zero();
+      d(k) = h;
+      NavState xp = perturbed(x0, d), xm = perturbed(x0, -d);
+      Mat15 Pd = Mat15::Identity();
+      ekf_propagate(xp, Pd, a, b, cfg, kGravity);
+      ekf_propagate(xm, Pd, a, b, cfg, kGravity);
+      const Vec15 fd = (difference(xp, x1) - difference(xm, x1)) / (2 * h);
+      EXPECT_LT((fd - Phi.col(k)).norm(), 2e-5 * std::max(1.0, Phi.col(k).norm())) << "state " << k;
+    }
+  }
+}
+
+TEST(Ekf, StaticInitRecoversRollPitchAndGyroBias) {
+  synth::DriveScript d;
+  d.grade = 0.1;  // parked on a 10 % ramp
+  d.standstill_s = 12.0;
+  const Trajectory truth = synth::make_drive(d);
+  const Calibration c = synth::default_calibration();
+  synth::ImuSpec is;
+  is.gyro_bias = Vec3(1e-3, -2e-3, 3e-3);
+  Rng rng(43);
+  const auto imu = synth::make_imu(truth, c, is, rng);
+  RadarInertialEkf f(EkfConfig{});
+  f.set_calibration(c);
+  std::size_t i = 0;
+  while (!f.initialized()) f.add_imu(imu[i++]);
+  EXPECT_NEAR(f.state().t, 10.0, 1e-9);  // T_init
+  const Quat q_W_S = truth.pose(f.state().t).q_W_B * Quat(c.T_B_imu.linear());
+  EXPECT_LT(so3::angle(q_W_S * f.state().q_W_S.conjugate()), 1e-9);
+  EXPECT_LT((f.state().b_g - is.gyro_bias).norm(), 1e-12);
+  EXPECT_LT(f.estimate().p_W.norm(), 1e-12);  // the body origin starts at the world origin
+}
+
+// With ideal sensors the EKF's only errors are discretisation: the strapdown's (trapezoidal rates
+// and forces between 400 Hz samples: velocity error per step ≤ h³/12·max|ä| ≈ 1e-9 m/s, position
+// far below a micrometre over the drive) and REVE's zero-velocity quantisation, which reports
+// v = 0 below 5 cm/s: while the truth creeps at |v| < 5 cm/s during the ramps' first and last
+// ~0.35 s, the filter is told it stands still, so the end error is at most
+// Σ_{zero-velocity scans} |v| Δt ≤ 2 × 0.05 m/s × 0.4 s = 4 cm in the worst case, and in practice
+// the filter blends the IMU and reports far less. The target is 0.01 % of the path length.
+TEST(Ekf, IdealSensorsEndWithinDiscretisationBound) {
+  const Stream s = make_stream(false, 0.0);
+  for (EkfTiming t : {EkfTiming::kArrival, EkfTiming::kStamp, EkfTiming::kLagComp}) {
+    const RunResult r = run(s, config(t));
+    ASSERT_GT(r.path_m, 140.0);
+    EXPECT_LT(r.err.back(), 1e-4 * r.path_m) << to_string(t);
+    // Without zero-velocity detection only the strapdown remains.
+    EkfConfig c = config(t);
+    c.ego.zero_velocity_threshold_mps = -1.0;
+    const RunResult r0 = run(s, c);
+    EXPECT_LT(*std::max_element(r0.err.begin(), r0.err.end()), 2e-4) << to_string(t);
+    EXPECT_EQ(r0.stats.rejected, 0u);
+  }
+}
+
+TEST(Ekf, LagCompBeatsArrivalTimingWithLatencyOnBumps) {
+  const Stream s = make_stream(true, 0.1, 0.05);
+  const RunResult arrival = run(s, config(EkfTiming::kArrival));
+  const RunResult stamp = run(s, config(EkfTiming::kStamp));
+  const RunResult lag = run(s, config(EkfTiming::kLagComp));
+  const double a = synth::rms(arrival.err), st = synth::rms(stamp.err), l = synth::rms(lag.err);
+  EXPECT_LT(l, 0.5 * a) << "lagcomp " << l << " arrival " << a;
+  // lagcomp reaches what a trigger-exact clone would give, without a trigger.
+  EXPECT_NEAR(l, st, 0.1 * st);
+  EXPECT_LT(lag.stats.rejected, 5u);
+}
+
+TEST(Ekf, LagCompEqualsArrivalTimingWithoutLatency) {
+  const Stream s = make_stream(true, 0.0);
+  const RunResult arrival = run(s, config(EkfTiming::kArrival));
+  const RunResult lag = run(s, config(EkfTiming::kLagComp));
+  ASSERT_EQ(arrival.est.size(), lag.est.size());
+  for (std::size_t k = 0; k < lag.est.size(); ++k) {
+    ASSERT_EQ(arrival.est[k].t, lag.est[k].t);
+    ASSERT_LT((arrival.est[k].p_W - lag.est[k].p_W).norm(), 1e-9) << k;
+  }
+}
+
+TEST(Ekf, GateRejectsAnAbsurdScanAndRecovers) {
+  Stream s = make_stream(true, 0.0);
+  const RunResult clean = run(s, config(EkfTiming::kLagComp));
+  // One scan in the middle claims 30 m/s backwards (every point consistent with it).
+  const std::size_t bad = s.scans.size() / 2;
+  for (RadarPoint& p : s.scans[bad].points) {
+    const Vec3 u = Vec3(p.x, p.y, p.z).normalized();
+    p.doppler = static_cast<float>(-u.dot(Vec3(-30.0, 0.0, 0.0)));
+  }
+  const RunResult r = run(s, config(EkfTiming::kLagComp));
+  EXPECT_EQ(r.stats.rejected, clean.stats.rejected + 1);
+  const std::size_t k = bad - (s.scans.size() - r.est.size());  // estimates start at init
+  EXPECT_FALSE(r.est[k].fresh);
+  EXPECT_TRUE(r.est[k + 1].fresh);
+  // One missing update changes the trajectory only slightly.
+  EXPECT_LT(std::abs(synth::rms(r.err) - synth::rms(clean.err)), 0.02);
+  // Ungated, the same scan would wreck the estimate.
+  EkfConfig open = config(EkfTiming::kLagComp);
+  open.outlier_percentile = 0.0;
+  const RunResult u = run(s, open);
+  EXPECT_GT(*std::max_element(u.err.begin(), u.err.end()), 0.5);
+}
+
+TEST(Ekf, RejectionStreakReacquires) {
+  // An IMU glitch (1 s of +3 m/s² on one axis) throws the filter's velocity off; then every correct
+  // scan fails the gate. After max_consecutive_rejections the filter fuses ungated and is back;
+  // with the streak rule disabled it stays locked out.
+  Stream s = make_stream(false, 0.0);
+  const double t0 = 0.5 * (s.truth.t_begin() + s.truth.t_end());
+  for (ImuSample& m : s.imu)
+    if (m.stamp > t0 && m.stamp < t0 + 1.0) m.accel_mps2.y() += 3.0;
+  EkfConfig cfg = config(EkfTiming::kArrival);
+  cfg.max_consecutive_rejections = 4;
+  const RunResult r = run(s, cfg);
+  EXPECT_GE(r.stats.forced, 1u);
+  cfg.max_consecutive_rejections = 1000000;
+  const RunResult locked = run(s, cfg);
+  EXPECT_EQ(locked.stats.forced, 0u);
+  EXPECT_GT(locked.err.back(), 5.0 * r.err.back());
+  EXPECT_LT(r.err.back(), 0.5);
+}
+
+TEST(Ekf, ScanWithTooFewPointsIsSkippedNotFatal) {
+  Stream s = make_stream(true, 0.0);
+  const std::size_t bad = s.scans.size() / 2;
+  s.scans[bad].points.resize(2);
+  s.scans[bad + 1].points.clear();
+  RunResult r;
+  EXPECT_NO_THROW(r = run(s, config(EkfTiming::kLagComp)));
+  EXPECT_EQ(r.stats.ego_failed, 2u);
+  const std::size_t k = bad - (s.scans.size() - r.est.size());
+  EXPECT_FALSE(r.est[k].fresh);
+  EXPECT_FALSE(r.est[k + 1].fresh);
+  EXPECT_TRUE(r.est[k + 2].fresh);
+  EXPECT_LT(r.err.back(), 0.01 * r.path_m);
+}
+
+TEST(Ekf, DampenedVariantInflatesDopplerNoise) {
+  const Stream s = make_stream(true, 0.0);
+  const Config cfg = Config::from_string("odometry: { ekf: {}, ekf_dampened: {} }", "test.yaml");
+  const EkfConfig plain = parse_ekf_config(cfg.root().section("odometry").section("ekf"), "ekf");
+  const EkfConfig damp = parse_ekf_config(cfg.root().section("odometry").section("ekf_dampened"), "ekf_dampened");
+  EXPECT_EQ(damp.measurement_sigma_scale, 5.0);
+  EXPECT_EQ(damp.timing, EkfTiming::kArrival);
+  RadarInertialEkf fa(plain), fb(damp);
+  const auto a = synth::replay(fa, s.calib, s.imu, s.scans);
+  const auto b = synth::replay(fb, s.calib, s.imu, s.scans);
+  ASSERT_EQ(a.size(), b.size());
+  // Same drive, weaker Doppler: larger velocity uncertainty, still on track.
+  const double var_a = fa.covariance().block(3, 3, 3, 3).trace(), var_b = fb.covariance().block(3, 3, 3, 3).trace();
+  EXPECT_GT(var_b, 4.0 * var_a);
+  const double L = synth::path_length(s.truth, b.front().t, b.back().t);
+  EXPECT_LT(synth::position_errors(b, s.truth, Iso3::Identity()).back(), 0.02 * L);
+}
+
+TEST(Ekf, FactoryReadsItsSectionAndRejectsBadValues) {
+  const Config cfg = Config::from_string(
+      "odometry:\n  ekf_lagcomp: { timing: stamp, history_s: 0.5, ego_velocity: { inlier_threshold_mps: 0.1, "
+      "sigma_offset_mps: [0.01, 0.02, 0.03] } }\n  ekf: { timing: sometimes }\n  imu_doppler: { integration: trapezoid }\n",
+      "test.yaml");
+  const ConfigNode od = cfg.root().section("odometry");
+  const EkfConfig c = parse_ekf_config(od.section("ekf_lagcomp"), "ekf_lagcomp");
+  EXPECT_EQ(c.id, "ekf_lagcomp");
+  EXPECT_EQ(c.timing, EkfTiming::kStamp);
+  EXPECT_EQ(c.history_s, 0.5);
+  EXPECT_EQ(c.ego.inlier_threshold_mps, 0.1);
+  EXPECT_EQ(c.ego.sigma_offset_mps, Vec3(0.01, 0.02, 0.03));
+  EXPECT_THROW(parse_ekf_config(od.section("ekf"), "ekf"), UsageError);
+  EXPECT_THROW(parse_ekf_config(od.section("ekf_lagcomp"), "ekf_fancy"), UsageError);
+  const auto m = make_ekf(od.section("ekf_lagcomp"), 1, "ekf_lagcomp");
+  EXPECT_EQ(m->id(), "ekf_lagcomp");
+  EXPECT_TRUE(m->has_covariance());
+  EXPECT_EQ(parse_imu_doppler_config(od.section("imu_doppler")).integration, ImuDopplerConfig::Integration::kTrapezoid);
+  EXPECT_FALSE(make_imu_doppler(od.section("imu_doppler"), 1)->has_covariance());
+}
+
+}  // namespace
+}  // namespace raydar
