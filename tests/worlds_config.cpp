@@ -1,0 +1,77 @@
+// make_world from a scenario's `world:` section: kinds, the short variant, and bad parameters
+// reported as UsageErrors that name the key.
+#include <gtest/gtest.h>
+
+#include "sim/config.hpp"
+#include "worlds/world_config.hpp"
+
+namespace raydar {
+namespace {
+
+World from_yaml(const std::string& yaml, std::uint64_t seed = 1) {
+  const Config cfg = Config::from_string(yaml, "test.yaml");
+  return make_world(cfg.root().section("world"), seed);
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    from_yaml(yaml);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(WorldConfig, BoxKindReadsItsSizeAndMaterials) {
+  const World w = from_yaml("world: { kind: box, length_m: 12, width_m: 6, height_m: 3, floor_material: asphalt }\n");
+  EXPECT_EQ(w.kind, "box");
+  EXPECT_NEAR(w.route.length_m(), 12.0 - 2 * 2.0, 1e-9);
+  EXPECT_EQ(w.materials[w.mesh.material.front()].name, "asphalt");
+}
+
+TEST(WorldConfig, ShortVariantsAreShort) {
+  EXPECT_NEAR(from_yaml("world: { kind: mine, variant: short, rock_bolts: false }\n").route.length_m(), 400.0, 1.0);
+  EXPECT_NEAR(from_yaml("world: { kind: forest, variant: short }\n").route.length_m(), 400.0, 2.0);
+  const World park = from_yaml("world: { kind: carpark, variant: short }\n");
+  EXPECT_LT(park.route.length_m(), 200.0);
+  EXPECT_GT(park.route.length_m(), 150.0);
+}
+
+TEST(WorldConfig, NegativeWidthIsAnErrorNamingTheKey) {
+  const std::string e = error_of("world: { kind: mine, variant: short, width_m: -6 }\n");
+  EXPECT_NE(e.find("world.width_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+}
+
+TEST(WorldConfig, RouteLongerThanTheNetworkGivesIsAnErrorNamingTheKey) {
+  const std::string e = error_of("world: { kind: mine, variant: short, route_length_m: 20000 }\n");
+  EXPECT_NE(e.find("world.route_length_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("network"), std::string::npos) << e;
+}
+
+TEST(WorldConfig, UnknownMaterialIsAnErrorListingTheAllowedOnes) {
+  const std::string e = error_of("world: { kind: mine, variant: short, wall_material: granite }\n");
+  EXPECT_NE(e.find("world.wall_material"), std::string::npos) << e;
+  EXPECT_NE(e.find("granite"), std::string::npos) << e;
+  EXPECT_NE(e.find("shotcrete"), std::string::npos) << e;
+  const std::string b = error_of("world: { kind: box, floor_material: lava }\n");
+  EXPECT_NE(b.find("world.floor_material"), std::string::npos) << b;
+}
+
+TEST(WorldConfig, UnknownOrMissingKindIsAnError) {
+  EXPECT_NE(error_of("world: { kind: volcano }\n").find("world.kind"), std::string::npos);
+  EXPECT_NE(error_of("world: { width_m: 5 }\n").find("world.kind"), std::string::npos);
+  EXPECT_NE(error_of("world: { kind: mine, variant: tiny }\n").find("world.variant"), std::string::npos);
+}
+
+TEST(WorldConfig, OutOfRangeAndInconsistentValuesNameTheirKeys) {
+  EXPECT_NE(error_of("world: { kind: mine, variant: short, decline_grade: 0.3 }\n").find("world.decline_grade"), std::string::npos);
+  EXPECT_NE(error_of("world: { kind: forest, variant: short, laps: 0 }\n").find("world.laps"), std::string::npos);
+  EXPECT_NE(error_of("world: { kind: forest, trunk_diameter_min_m: 0.6, trunk_diameter_max_m: 0.3 }\n").find("trunk_diameter_min_m"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: { kind: carpark, rect_width_m: 20, aisle_width_m: 12 }\n").find("world.rect_width_m"), std::string::npos);
+  EXPECT_NE(error_of("world: { kind: box, length_m: 3 }\n").find("world.wall_clearance_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace raydar
