@@ -112,10 +112,11 @@ TEST(EgoVelocity, ThirtyPercentOutliersAndAMoverFallOut) {
     ASSERT_EQ(r.status, EgoVelocityStatus::kOk) << to_string(r.status);
     const Vec3 v_true = synth::radar_velocity(s, f.calib);
     EXPECT_LT((r.v_R - v_true).norm(), 0.02);
-    // Inliers: about the 55 % static points, plus the few outliers that land within the threshold.
+    // Inliers: the 55 % static points (binomial std 1.6 % over 1000), plus the few outliers and
+    // mover points whose Doppler happens to land within the 0.15 m/s threshold.
     const double frac = static_cast<double>(r.inliers.size()) / scan.points.size();
     EXPECT_GT(frac, 0.5);
-    EXPECT_LT(frac, 0.6);
+    EXPECT_LT(frac, 0.62);
   }
 }
 
