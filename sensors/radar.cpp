@@ -411,11 +411,12 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
   const bool centroid = cfg.position_refinement == "power_centroid";
   const double max_spread = cfg.range_spread_max_bins * dR;
 
-  auto add = [&](double w, const Vec3& q_R, double doppler, double true_range, const Vec3& v_W,
+  const double inv_dR = 1.0 / dR;
+  // r = |q_R| is passed in: it is needed for the Doppler too, and one sqrt per share matters here.
+  auto add = [&](double w, const Vec3& q_R, double r, double doppler, double true_range, const Vec3& v_W,
                  std::uint16_t material, std::uint32_t object_id, std::uint8_t flags) {
-    const double r = q_R.norm();
     if (!(r >= cfg.min_range_m && r < cfg.max_range_m) || !(w > 0.0)) return;
-    const int b = std::min(static_cast<int>(r / dR), m.n_bins - 1);
+    const int b = std::min(static_cast<int>(r * inv_dR), m.n_bins - 1);
     BinAcc& acc = s.bins[static_cast<std::size_t>(b)];
     if (acc.w == 0.0) s.touched.push_back(b);
     acc.w += w;
@@ -460,13 +461,18 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
       const double w_total =
           m.gain_omega[i] * (1.0 - mat.specular) * sigma0 / (std::max(cos_inc, cmin) * t * t);
 
+      const Vec3 zero = Vec3::Zero();
       auto contribute = [&](double w, const Vec3& q_R) {
         // Doppler = range rate of the surface point: r̂·(v_point − v_radar), positive receding.
+        const double r = q_R.norm();
+        if (h.object == 0) {  // static world: v_point = 0, v_d = −r̂·v_R
+          add(w, q_R, r, -q_R.dot(P.v_o_R) / r, r, zero, mat_id, obj_id, dyn);
+          return;
+        }
         const Vec3 q_W = P.o_W + P.R_W_R * q_R;
         const Vec3 v_W = m.point_velocity_W(h.object, q_W, actor_poses[k]);
         const Vec3 v_rel_R = P.R_R_W * v_W - P.v_o_R;
-        const double r = q_R.norm();
-        add(w, q_R, q_R.dot(v_rel_R) / r, r, v_W, mat_id, obj_id, dyn);
+        add(w, q_R, r, q_R.dot(v_rel_R) / r, r, v_W, mat_id, obj_id, dyn);
       };
 
       const Vec3 p_R = t * d_R;
@@ -506,7 +512,7 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
         const Vec3 d1_W = P.R_W_R * d_R;
         // dL/dt with the specular point stationary (Fermat): −d̂₁·v_radar + d̂₂·v_target.
         const double doppler = -d1_W.dot(P.v_o_W) + b.d_W.dot(v2_W);
-        add(w, L * d_R, doppler, (p2_W - P.o_W).norm(), v2_W, mat2_id, m.object_id_of(h2),
+        add(w, L * d_R, L, doppler, (p2_W - P.o_W).norm(), v2_W, mat2_id, m.object_id_of(h2),
             static_cast<std::uint8_t>(kPointGhost | (h2.object > 0 ? kPointDynamic : 0)));
       }
     }

@@ -36,7 +36,8 @@ double wrap_doppler(double v, double v_max) {
 RadarPoint measure_detection(const RadarDetection& d, const RadarConfig& cfg, RadarRngStreams& rng) {
   double range = d.p_R.norm();
   double az = std::atan2(d.p_R.y(), d.p_R.x());
-  double el = std::atan2(d.p_R.z(), std::hypot(d.p_R.x(), d.p_R.y()));
+  // sqrt, not hypot: hypot guards against overflow we cannot have and is several times slower.
+  double el = std::atan2(d.p_R.z(), std::sqrt(d.p_R.x() * d.p_R.x() + d.p_R.y() * d.p_R.y()));
   double doppler = d.doppler_mps;
   double snr_db = 10.0 * std::log10(std::max(d.snr_linear, 1e-30));
 
