@@ -23,7 +23,7 @@ subrays_azimuth: 2                 # modelling choice: 0.5° cells need fewer su
 subrays_elevation: 2
 
 # Power
-snr_reference_db: 28               # modelling choice: calibrated so a car-park scan has ~5 000 points (study)
+snr_reference_db: 32               # modelling choice: calibrated so a car-park scan has ~5 000 points (study)
 rcs_reference_dbsm: 10             # reference target: 10 dBsm (a car) ...
 range_reference_m: 100             # ... at 100 m on boresight
 antenna_edge_loss_azimuth_db: 6    # modelling choice: two-way loss at ±60°
@@ -61,7 +61,7 @@ snr_sigma_db: 1.5                  # modelling choice
 # Clutter, ghosts, sidelobes
 clutter: true
 ghosts: true
-ghost_min_specular_fraction: 0.2   # modelling choice: asphalt, concrete, metal, glass cast bounces
+ghost_min_specular_fraction: 0.5   # modelling choice: ground bounces off asphalt/concrete fall into the direct return's 1° cells; metal and glass make ghosts
 sidelobes: true                    # modelling choice: "enhanced" clouds show spread around strong targets
 sidelobe_level_db: -25             # modelling choice
 sidelobe_offset_cells: 2           # modelling choice
