@@ -39,7 +39,8 @@ struct RadarScanStats {
 class RadarModel {
  public:
   // T_B_R: the radar's pose on the body (extrinsics). Builds the Embree scenes (static mesh and one
-  // per actor); throws DataError on a malformed world, UsageError on an invalid config.
+  // per actor) and copies what it needs from `world` (materials, actor trajectories), so the world
+  // may be destroyed afterwards. Throws DataError on a malformed world, UsageError on a bad config.
   RadarModel(RadarConfig cfg, const World& world, Iso3 T_B_R);
   ~RadarModel();
   RadarModel(RadarModel&&) noexcept;

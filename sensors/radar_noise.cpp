@@ -54,10 +54,19 @@ RadarPoint measure_detection(const RadarDetection& d, const RadarConfig& cfg, Ra
   if (cfg.snr_noise) snr_db += rng.snr.normal(0.0, cfg.snr_sigma_db);
 
   RadarPoint p;
-  const double ce = std::cos(el);
-  p.x = static_cast<float>(range * ce * std::cos(az));
-  p.y = static_cast<float>(range * ce * std::sin(az));
-  p.z = static_cast<float>(range * std::sin(el));
+  if (cfg.angle_noise) {
+    const double ce = std::cos(el);
+    p.x = static_cast<float>(range * ce * std::cos(az));
+    p.y = static_cast<float>(range * ce * std::sin(az));
+    p.z = static_cast<float>(range * std::sin(el));
+  } else {
+    // Direction unchanged: scale the exact position (no trigonometric round trip).
+    const double r0 = d.p_R.norm();
+    const Vec3 x = r0 > 0.0 ? Vec3(d.p_R * (range / r0)) : d.p_R;
+    p.x = static_cast<float>(x.x());
+    p.y = static_cast<float>(x.y());
+    p.z = static_cast<float>(x.z());
+  }
   p.doppler = static_cast<float>(doppler);
   p.snr_db = static_cast<float>(snr_db);
   p.power = static_cast<float>(snr_db + cfg.noise_floor_dbm);
