@@ -78,6 +78,21 @@ struct Scene {
   }
 };
 
+// A car-park-like hall along +x (20 m wide, 6 m high) with crates and pillars scattered away from
+// the driving lane |y| < 2.5 m: structure in every direction.
+inline Scene hall(double length_m, std::uint64_t seed = 3) {
+  Scene s;
+  s.boxes.push_back({Vec3(-10, -10, -1), Vec3(length_m + 10, 10, 5), true});
+  Rng rng = Rng::stream(seed, "synth.hall");
+  for (double x = -8; x < length_m + 8; x += rng.uniform(1.0, 2.5)) {
+    const double side = rng.bernoulli(0.5) ? 1.0 : -1.0;
+    const double y = side * rng.uniform(3.0, 9.0);
+    const Vec3 h(rng.uniform(0.3, 1.0), rng.uniform(0.3, 1.0), rng.uniform(0.5, 3.0));
+    s.boxes.push_back({Vec3(x - h.x(), y - h.y(), -1), Vec3(x + h.x(), y + h.y(), -1 + h.z()), false});
+  }
+  return s;
+}
+
 struct SensorModel {
   double fov_az_deg = 80.0;  // Hugin-like field of view
   double fov_el_deg = 30.0;
@@ -160,6 +175,68 @@ inline ImuSample ideal_imu(const Trajectory& traj, double t) {
 inline Vec3 radar_velocity_R(const TrajectoryState& s, const Iso3& T_B_R) {
   const Vec3 v_B = s.q_W_B.conjugate() * s.v_W;
   return T_B_R.linear().transpose() * (v_B + s.omega_B.cross(T_B_R.translation()));
+}
+
+}  // namespace raydar::synth
+
+namespace raydar::synth {
+
+struct SequenceResult {
+  double final_drift_pct = 0.0;  // ‖p_est − p_true‖ at the end / path length, origin-aligned
+  double max_rot_err_deg = 0.0;
+  double path_m = 0.0;
+  std::size_t scans = 0, fresh = 0;
+  std::vector<Iso3> est, truth;
+};
+
+struct SequenceOptions {
+  double duration_s = 8.0;
+  double speed_mps = 2.5;
+  double radar_rate_hz = 10.0;
+  double imu_rate_hz = 200.0;
+  double doppler_scale = 1.0;  // a biased radar: every Doppler multiplied by this
+  SensorModel sensor{.rays = 3000};
+  Iso3 T_B_R = make_iso(Quat::Identity(), Vec3(1.2, 0.0, 0.6));
+  std::uint64_t seed = 7;
+  bool hall = false;  // Scene::hall instead of Scene::tunnel
+};
+
+// Drives down a synthetic tunnel, feeding the method IMU samples and radar scans in arrival order.
+template <class Method>
+SequenceResult run_tunnel_sequence(Method& method, const SequenceOptions& o) {
+  const Trajectory traj = tunnel_drive(o.duration_s + 0.5, o.speed_mps);
+  const double length_m = o.speed_mps * o.duration_s + 45.0;
+  const Scene scene = o.hall ? hall(length_m) : Scene::tunnel(length_m);
+  Calibration calib;
+  calib.T_B_radar = o.T_B_R;
+  method.set_calibration(calib);
+  Rng rng = Rng::stream(o.seed, "synth.sequence");
+  SequenceResult res;
+  double t_imu = 0.0;
+  const double dt_imu = 1.0 / o.imu_rate_hz;
+  std::uint32_t seq = 0;
+  for (double t = 0.1; t <= o.duration_s; t += 1.0 / o.radar_rate_hz, ++seq) {
+    for (; t_imu <= t; t_imu += dt_imu) method.add_imu(ideal_imu(traj, t_imu));
+    const TrajectoryState s = traj.state(t);
+    RadarScan scan = radar_scan(scene, s.T_W_B() * o.T_B_R, radar_velocity_R(s, o.T_B_R), t, seq, o.sensor, rng);
+    for (RadarPoint& p : scan.points) p.doppler *= static_cast<float>(o.doppler_scale);
+    const auto e = method.add_radar(scan);
+    if (!e) continue;
+    res.est.push_back(make_iso(e->q_W_B, e->p_W));
+    res.truth.push_back(s.T_W_B());
+    ++res.scans;
+    res.fresh += e->fresh ? 1 : 0;
+  }
+  if (res.est.size() < 2) return res;
+  const Iso3 align = res.truth.front() * res.est.front().inverse();
+  for (std::size_t k = 1; k < res.truth.size(); ++k)
+    res.path_m += (res.truth[k].translation() - res.truth[k - 1].translation()).norm();
+  for (std::size_t k = 0; k < res.est.size(); ++k) {
+    const Iso3 E = (align * res.est[k]).inverse() * res.truth[k];
+    res.max_rot_err_deg = std::max(res.max_rot_err_deg, so3::angle(Quat(E.linear())) * 180.0 / M_PI);
+  }
+  res.final_drift_pct = 100.0 * ((align * res.est.back()).translation() - res.truth.back().translation()).norm() / res.path_m;
+  return res;
 }
 
 }  // namespace raydar::synth
