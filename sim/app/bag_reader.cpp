@@ -177,7 +177,8 @@ class BagSource final : public MergedSource {
       imu_.view = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(options_.imu_topic));
       imu_.it = imu_.view->begin();
     }
-    calibration_ = options_.calibration_file ? read_calibration_yaml(*options_.calibration_file) : calibration_from_tf();
+    calibration_ = calibration_from_tf(options_.calibration_file ? read_partial_calibration_yaml(*options_.calibration_file)
+                                                                    : PartialCalibration{});
   }
 
   struct ConnectionHeaderOrigin {
@@ -211,12 +212,14 @@ class BagSource final : public MergedSource {
     return {};
   }
 
-  Calibration calibration_from_tf() {
+  // Extrinsics the file does not give come from tf.
+  Calibration calibration_from_tf(const PartialCalibration& given) {
     const std::string base = strip_slash(options_.base_frame);
-    const std::string radar =
-        options_.radar_frame.empty() ? first_frame<rosmsg::PointCloud2>(options_.radar_topic) : strip_slash(options_.radar_frame);
+    std::string radar;
+    if (!given.T_B_radar)
+      radar = options_.radar_frame.empty() ? first_frame<rosmsg::PointCloud2>(options_.radar_topic) : strip_slash(options_.radar_frame);
     std::string imu;
-    if (!options_.imu_topic.empty())
+    if (!options_.imu_topic.empty() && !given.T_B_imu)
       imu = options_.imu_frame.empty() ? first_frame<rosmsg::Imu>(options_.imu_topic) : strip_slash(options_.imu_frame);
 
     // child → (parent, T_parent_child), first sample of each edge.
@@ -247,7 +250,7 @@ class BagSource final : public MergedSource {
     for (const auto& t : options_.tf_topics)
       if (topics_.count(t)) tf_topics.push_back(t);
     Calibration c;
-    auto done = [&] { return resolve(radar, c.T_B_radar) && (imu.empty() || resolve(imu, c.T_B_imu)); };
+    auto done = [&] { return (given.T_B_radar || resolve(radar, c.T_B_radar)) && (imu.empty() || resolve(imu, c.T_B_imu)); };
     if (!tf_topics.empty() && !done()) {
       rosbag::View v(bag_, rosbag::TopicQuery(tf_topics));
       for (const rosbag::MessageInstance& m : v) {
@@ -259,7 +262,7 @@ class BagSource final : public MergedSource {
       }
     }
     for (const auto& [frame, T, what] : {std::tuple{radar, &c.T_B_radar, "radar"}, std::tuple{imu, &c.T_B_imu, "IMU"}}) {
-      if (what == std::string("IMU") && imu.empty()) continue;
+      if (what == std::string("IMU") ? (given.T_B_imu || imu.empty()) : given.T_B_radar.has_value()) continue;
       if (frame.empty())
         throw DataError(name() + ": the " + what + " messages have an empty header.frame_id; set SourceOptions::" +
                         (what == std::string("IMU") ? "imu_frame" : "radar_frame") + " or a calibration file");
@@ -269,7 +272,9 @@ class BagSource final : public MergedSource {
                                                  (tf_topics.size() > 1 ? " or " + tf_topics.back() : "")) +
                         "; pass a calibration file (calibration.yaml format)");
     }
-    if (imu.empty()) c.T_B_imu = Iso3::Identity();
+    if (given.T_B_radar) c.T_B_radar = *given.T_B_radar;
+    if (given.T_B_imu) c.T_B_imu = *given.T_B_imu;
+    else if (imu.empty()) c.T_B_imu = Iso3::Identity();
     return c;
   }
 

@@ -192,7 +192,7 @@ class FolderSource final : public MergedSource {
 
 }  // namespace
 
-Calibration read_calibration_yaml(const std::filesystem::path& path) {
+PartialCalibration read_partial_calibration_yaml(const std::filesystem::path& path) {
   const std::string file = path.string();
   YAML::Node root;
   try {
@@ -203,10 +203,18 @@ Calibration read_calibration_yaml(const std::filesystem::path& path) {
     throw DataError(file + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw DataError(file + ": calibration must be a YAML mapping with T_B_radar and T_B_imu");
-  Calibration c;
-  c.T_B_radar = read_pose(root, "T_B_radar", file);
-  c.T_B_imu = read_pose(root, "T_B_imu", file);
+  PartialCalibration c;
+  if (root["T_B_radar"]) c.T_B_radar = read_pose(root, "T_B_radar", file);
+  if (root["T_B_imu"]) c.T_B_imu = read_pose(root, "T_B_imu", file);
   return c;
+}
+
+Calibration read_calibration_yaml(const std::filesystem::path& path) {
+  const PartialCalibration p = read_partial_calibration_yaml(path);
+  for (const auto& [T, key] : {std::pair{&p.T_B_radar, "T_B_radar"}, std::pair{&p.T_B_imu, "T_B_imu"}})
+    if (!*T)
+      throw DataError(path.string() + ": missing key '" + key + "' (expected {xyz: [x, y, z], qxyzw: [qx, qy, qz, qw]})");
+  return Calibration{*p.T_B_radar, *p.T_B_imu};
 }
 
 std::unique_ptr<MeasurementSource> MeasurementSource::open(const std::filesystem::path& path, const SourceOptions& options) {

@@ -32,8 +32,9 @@ struct SourceOptions {
   // e.g. {"doppler": "rdot"}.
   std::string profile = "raydar";
   std::map<std::string, std::string> field_names;
-  // Extrinsics: from this calibration.yaml if set, else from the bag's static transforms base_frame →
-  // the clouds' / IMU messages' header.frame_id (overridable), read from tf_topics.
+  // Extrinsics: from this calibration.yaml if set (for a bag, a key the file lacks comes from tf),
+  // else from the bag's static transforms base_frame → the clouds' / IMU messages' header.frame_id
+  // (overridable), read from tf_topics.
   std::optional<std::filesystem::path> calibration_file;
   std::string base_frame = "base_link";
   std::string radar_frame;  // empty: the first cloud's header.frame_id
@@ -88,5 +89,10 @@ class MergedSource : public MeasurementSource {
 
 // calibration.yaml (as DatasetWriter writes it); DataError naming file, line and key.
 Calibration read_calibration_yaml(const std::filesystem::path& path);
+// The extrinsics a calibration file gives, each optional (a bag's tf supplies the others).
+struct PartialCalibration {
+  std::optional<Iso3> T_B_radar, T_B_imu;
+};
+PartialCalibration read_partial_calibration_yaml(const std::filesystem::path& path);
 
 }  // namespace raydar
