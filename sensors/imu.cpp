@@ -10,9 +10,8 @@ namespace {
 // Child streams of Rng::stream(seed, "imu"); fixed indices keep each term's numbers independent.
 enum : std::uint64_t { kGyroStream = 0, kAccelStream = 1, kGSensStream = 2, kTimingStream = 3, kAhrsStream = 4 };
 
-// Three-point Gauss–Legendre nodes and weights on [−1, 1].
-constexpr double kGlNode = 0.7745966692414834;  // √(3/5)
-constexpr double kGlW0 = 8.0 / 9.0, kGlW1 = 5.0 / 9.0;
+// Two-point Gauss–Legendre nodes on [−1, 1] (weights 1): exact for cubics.
+constexpr double kGlNode = 0.5773502691896258;  // 1/√3
 
 }  // namespace
 
@@ -34,9 +33,8 @@ ImuWindowTruth imu_window_average(const Trajectory& truth, const Iso3& T_B_S, do
     const double d = std::min(t_b, next_knot);
     if (d - c > 1e-12 * h) {
       const double mid = 0.5 * (c + d), half = 0.5 * (d - c);
-      add(mid - kGlNode * half, kGlW1 * half);
-      add(mid, kGlW0 * half);
-      add(mid + kGlNode * half, kGlW1 * half);
+      add(mid - kGlNode * half, half);
+      add(mid + kGlNode * half, half);
     }
     c = d;
   }

@@ -6,9 +6,10 @@
 // Truth of one sample (t_k = k / rate, window [t_k − Δt/2, t_k + Δt/2]): the interval averages
 //   ω̄_S = R_SB · mean(ω_B),
 //   f̄_S = R_SB · mean( R_WBᵀ(a_W − g_W) + α_B × r + ω_B × (ω_B × r) ),   r = t_B_S (lever arm),
-// which is what a real IMU's anti-alias filter and Δθ/Δv integration deliver. The mean is a 3-point
-// Gauss–Legendre rule on each piece of the window between spline knots; position is a cubic in
-// each piece, so the only quadrature error is from the rotation's curvature (O(Δt⁶), below 1e-12).
+// which is what a real IMU's anti-alias filter and Δθ/Δv integration deliver. The mean is a 2-point
+// Gauss–Legendre rule (exact for cubics) on each piece of the window between spline knots; a_W is
+// linear in each piece, so the only quadrature error comes from the rotation's curvature:
+// ~|f|·(|ω|Δt)⁴/4320, below 1e-14 m/s² for a vehicle at 400 Hz.
 #include <cstdint>
 #include <vector>
 
