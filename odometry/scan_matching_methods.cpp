@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "odometry/doppler_methods.hpp"
 #include "sim/error.hpp"
 
 namespace raydar {
@@ -29,11 +30,8 @@ void parse_registration(const ConfigNode& n, RegistrationConfig& r) {
   r.kernel.scale = n.get_in("robust_scale", r.kernel.scale, 1e-6, 1e3);
 }
 
-void parse_prior(const ConfigNode& n, ImuDopplerConfig& c) {
-  const ConfigNode prior = n.section("prior");
-  c.stamp_offset_s = prior.get_in("stamp_offset_s", c.stamp_offset_s, -10.0, 10.0);
-  c.lever_arm_compensation = prior.get<bool>("lever_arm_compensation", c.lever_arm_compensation);
-}
+// The IMU+Doppler prior takes the imu_doppler method's keys under `prior:`.
+void parse_prior(const ConfigNode& n, ImuDopplerConfig& c) { c = parse_imu_doppler_config(n.section("prior")); }
 }  // namespace
 
 const std::vector<std::string>& scan_matcher_ids() {
