@@ -43,6 +43,7 @@ struct Hit {
   float nx = 0, ny = 0, nz = 0;  // unit geometric normal, W
   std::uint32_t prim = 0;
   int object = -1;    // 0 static world, i+1 actor i
+  std::uint16_t material = 0;  // read right after tracing: the per-triangle table is large and cold
 };
 
 struct Bounce {
@@ -286,6 +287,7 @@ void RadarModel::Impl::cast_primary(const std::vector<RadarPose>& poses,
         h.nz = static_cast<float>(n.z());
         h.prim = rh.hit.primID[j];
         h.object = object[j];
+        h.material = material_of(h);
       }
     }
   }
@@ -297,7 +299,7 @@ void RadarModel::Impl::cast_bounces(const std::vector<RadarPose>& poses,
   for (std::size_t i = 0; i < s.hits.size(); ++i) {
     const Hit& h = s.hits[i];
     if (h.t < 0.0f) continue;
-    const double spec = materials[material_of(h)].specular;
+    const double spec = materials[h.material].specular;
     if (spec <= 0.0 || spec < cfg.ghost_min_specular_fraction) continue;
     const int sub = static_cast<int>(i % static_cast<std::size_t>(n_sub));
     const RadarPose& P = poses[static_cast<std::size_t>(chirp_of(sub))];
@@ -353,6 +355,7 @@ void RadarModel::Impl::cast_bounces(const std::vector<RadarPose>& poses,
       h.nz = static_cast<float>(n.z());
       h.prim = rh.hit.primID[j];
       h.object = object[j];
+      h.material = material_of(h);
     }
   }
 }
@@ -451,7 +454,7 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
       if (n_R.dot(d_R) > 0.0) n_R = -n_R;
       const double cos_inc = std::min(1.0, -n_R.dot(d_R));
       const double sin_inc = std::sqrt(std::max(0.0, 1.0 - cos_inc * cos_inc));
-      const std::uint16_t mat_id = m.material_of(h);
+      const std::uint16_t mat_id = h.material;
       const MaterialProps& mat = m.materials[mat_id];
       const std::uint32_t obj_id = m.object_id_of(h);
       const std::uint8_t dyn = h.object > 0 ? kPointDynamic : 0;
@@ -485,10 +488,13 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
         // place each share on the tangent plane at the range of its bin's part of the footprint.
         const Vec3 along = (d_R - d_R.dot(n_R) * n_R) / (sin_inc * sin_inc);  // d(range) = 1 per unit
         const double lo = t - 0.5 * spread, hi = t + 0.5 * spread;
-        for (int b = static_cast<int>(std::floor(lo / dR)); b * dR < hi; ++b) {
-          const double a0 = std::max(lo, b * dR), a1 = std::min(hi, (b + 1) * dR);
+        const double w_per_m = w_total / spread;
+        for (int b = static_cast<int>(std::floor(lo * inv_dR));; ++b) {
+          const double e0 = b * dR;
+          if (e0 >= hi) break;
+          const double a0 = std::max(lo, e0), a1 = std::min(hi, e0 + dR);
           if (a1 <= a0) continue;
-          contribute(w_total * (a1 - a0) / spread, p_R + (0.5 * (a0 + a1) - t) * along);
+          contribute(w_per_m * (a1 - a0), p_R + (0.5 * (a0 + a1) - t) * along);
         }
       }
 
@@ -501,7 +507,7 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
         Vec3 n2(h2.nx, h2.ny, h2.nz);
         if (n2.dot(b.d_W) > 0.0) n2 = -n2;
         const double cos2 = std::min(1.0, -n2.dot(b.d_W));
-        const std::uint16_t mat2_id = m.material_of(h2);
+        const std::uint16_t mat2_id = h2.material;
         const MaterialProps& mat2 = m.materials[mat2_id];
         const double L = t + h2.t;  // apparent range = half the round-trip path
         const double w =
