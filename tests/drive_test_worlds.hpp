@@ -9,12 +9,13 @@
 namespace raydar::test {
 
 inline TriangleMesh grid_floor(double x0, double x1, double y0, double y1, double step,
-                               const std::function<double(double, double)>& z = nullptr) {
+                               const std::function<double(double, double)>& z = nullptr, double step_y = 0.0) {
   TriangleMesh m;
-  const int nx = static_cast<int>((x1 - x0) / step) + 1, ny = static_cast<int>((y1 - y0) / step) + 1;
+  if (step_y <= 0.0) step_y = step;
+  const int nx = static_cast<int>((x1 - x0) / step) + 1, ny = static_cast<int>((y1 - y0) / step_y) + 1;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      const double x = x0 + step * i, y = y0 + step * j;
+      const double x = x0 + step * i, y = y0 + step_y * j;
       m.vertices.insert(m.vertices.end(), {float(x), float(y), float(z ? z(x, y) : 0.0)});
     }
   for (int j = 0; j + 1 < ny; ++j)

@@ -18,6 +18,7 @@ int run(int argc, char** argv) {
   add(add_eval);
   add(add_world);
   add(add_report);
+  add(add_drive);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,6 +11,7 @@ using Action = std::function<int()>;
 Action add_eval(CLI::App& app);
 Action add_world(CLI::App& app);
 Action add_report(CLI::App& app);
+Action add_drive(CLI::App& app);
 
 // Runs the CLI: parses argv, dispatches to the chosen verb, maps errors to exit codes and messages.
 int run(int argc, char** argv);

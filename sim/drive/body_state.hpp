@@ -18,6 +18,7 @@ struct BodyState {
   Vec3 omega_W = Vec3::Zero();     // angular velocity, world frame
   double s_m = 0.0;                // arc length along the route of the driver's reference point
   double lateral_m = 0.0;          // signed horizontal offset of that point from the route (left +)
+  int body_contacts = 0;           // chassis–world contact points (Bullet; 0 = riding on the wheels)
 };
 
 using BodyStates = std::vector<BodyState>;

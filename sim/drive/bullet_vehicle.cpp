@@ -209,6 +209,8 @@ void BulletVehicle::step(const VehicleControls& c) {
   ++steps_;
 }
 
+void BulletVehicle::set_settling_damping(double d) { impl_->chassis->setDamping(d, d); }
+
 BodyState BulletVehicle::state() const {
   const btRigidBody& b = *impl_->chassis;
   const btTransform& T = b.getCenterOfMassTransform();
@@ -229,6 +231,16 @@ BodyState BulletVehicle::state() const {
 int BulletVehicle::wheels_in_contact() const {
   int n = 0;
   for (int w = 0; w < impl_->vehicle->getNumWheels(); ++w) n += impl_->vehicle->getWheelInfo(w).m_raycastInfo.m_isInContact;
+  return n;
+}
+
+int BulletVehicle::body_contacts() const {
+  int n = 0;
+  btDispatcher* d = impl_->world.getDispatcher();
+  for (int i = 0; i < d->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = d->getManifoldByIndexInternal(i);
+    for (int j = 0; j < m->getNumContacts(); ++j) n += m->getContactPoint(j).getDistance() <= 0.0;
+  }
   return n;
 }
 

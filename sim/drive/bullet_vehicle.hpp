@@ -35,9 +35,15 @@ class BulletVehicle {
   // Exact state after the last step; t counts steps since the last reset_clock().
   BodyState state() const;
   void reset_clock() { steps_ = 0; }
+  // Chassis velocity damping per second (Bullet's linear and angular damping), used only to let
+  // the vehicle settle on its suspension before the recorded run; 0 while driving.
+  void set_settling_damping(double fraction_per_s);
   double dt() const { return dt_; }
 
   int wheels_in_contact() const;
+  // Contact points between the chassis box and the world after the last step (0 while the body
+  // rides on its wheels alone; > 0 when it scrapes the floor, a bump or a wall).
+  int body_contacts() const;
   // Lowest height of the chassis box's bottom corners above the floor below them (negative =
   // below the floor surface).
   double body_clearance_m() const;

@@ -14,7 +14,10 @@
 namespace raydar {
 namespace {
 
-constexpr double kSettleS = 5.0;  // braked settling on the suspension before t = 0 (not recorded)
+// Braked settling on the suspension before t = 0 (not recorded): heavily damped, then a last
+// stretch of undamped physics so the recorded run starts from Bullet's own equilibrium.
+constexpr double kSettleDampedS = 4.0;
+constexpr double kSettleFreeS = 16.0;  // > 8 decay times of the loader's lightly damped pitch mode
 
 void check_turn_radius(const RoutePath& path, const VehicleConfig& cfg) {
   const double r_min = cfg.min_turn_radius_m();
@@ -41,7 +44,10 @@ BodyStates drive_bullet(const World& world, const RoutePath& path, const SpeedPr
   BulletVehicle car(world.mesh, cfg, path.position(ref_behind_m), path.tangent(ref_behind_m));
   const double dt = car.dt();
   const VehicleControls parked{0.0, 0.0, cfg.max_brake_force_n};
-  for (int k = 0; k < static_cast<int>(std::lround(kSettleS / dt)); ++k) car.step(parked);
+  car.set_settling_damping(0.99);
+  for (int k = 0; k < static_cast<int>(std::lround(kSettleDampedS / dt)); ++k) car.step(parked);
+  car.set_settling_damping(0.0);
+  for (int k = 0; k < static_cast<int>(std::lround(kSettleFreeS / dt)); ++k) car.step(parked);
   car.reset_clock();
 
   Driver driver(path, profile, cfg, seed);
@@ -58,6 +64,7 @@ BodyStates drive_bullet(const World& world, const RoutePath& path, const SpeedPr
   while (!driver.done()) {
     car.step(c);
     st = car.state();
+    st.body_contacts = car.body_contacts();
     c = driver.update(st, dt);
     out.push_back(st);
     if (st.t > t_max) {
@@ -81,6 +88,10 @@ void fill_stats(DriveResult& r, const RoutePath& path, double dt) {
     st.max_speed_mps = std::max(st.max_speed_mps, speed);
     if (speed > 0.1) moving_t += dt;
     sum_lat += s[k].lateral_m * s[k].lateral_m;
+    if (s[k].body_contacts > 0) {
+      if (st.body_contact_steps == 0) st.first_body_contact_t = s[k].t;
+      ++st.body_contact_steps;
+    }
     st.lateral_max_m = std::max(st.lateral_max_m, std::abs(s[k].lateral_m));
     if (k + 1 < s.size()) {
       const TrajectoryState mid = r.truth.state(s[k].t + 0.5 * dt);

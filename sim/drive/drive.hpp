@@ -27,6 +27,9 @@ struct DriveStats {
   // Route following (Bullet; zero for kinematic).
   double lateral_rms_m = 0.0;
   double lateral_max_m = 0.0;
+  // Steps in which the chassis box touched the world (it should ride on its wheels only).
+  std::size_t body_contact_steps = 0;
+  double first_body_contact_t = -1.0;
   // Speeds over the horizontal distance driven.
   double mean_speed_mps = 0.0;         // distance / whole duration (standstills included)
   double moving_mean_speed_mps = 0.0;  // distance / time spent above 0.1 m/s

@@ -9,8 +9,11 @@
 namespace raydar {
 namespace {
 
-constexpr double kStopCaptureM = 0.3;    // within this of a stop marker and slow: stand still
-constexpr double kStopCaptureMps = 0.5;
+// Standstill begins when the speed loop has brought the vehicle almost to rest near the marker (or
+// it has run past it); the holding brake then takes out the last few cm/s.
+constexpr double kStopCaptureM = 0.3;
+constexpr double kStopCaptureMps = 0.05;
+constexpr double kStopOvershootM = 0.5;
 constexpr double kWanderTauS = 4.0;      // correlation time of a person's pace
 constexpr double kStuckS = 30.0;
 
@@ -53,9 +56,12 @@ VehicleControls Driver::update(BodyState& st, double dt) {
 
   VehicleControls c;
   c.steer_rad = steer_;
+  // Holding brake: enough for the driver's braking limit plus the grade, so coming to rest is not
+  // a jolt at the full brake force.
   auto hold = [&]() {
     c.drive_force_n = 0.0;
-    c.brake_force_n = cfg_.max_brake_force_n;
+    c.brake_force_n = std::min(cfg_.max_brake_force_n,
+                               1.2 * cfg_.mass_kg * (cfg_.max_decel_mps2 + kGravity * std::abs(x_B.z())));
     return c;
   };
 
@@ -80,7 +86,7 @@ VehicleControls Driver::update(BodyState& st, double dt) {
   // Standstill at the next stop marker, or at the end of the route.
   const bool has_stop = next_stop_ < path_.stops().size();
   const double s_stop = has_stop ? path_.stops()[next_stop_].s_m : path_.length_m();
-  if (s_ >= s_stop - kStopCaptureM && v < kStopCaptureMps) {
+  if ((s_ >= s_stop - kStopCaptureM && v < kStopCaptureMps) || s_ >= s_stop + kStopOvershootM) {
     resume_s_ = std::max(s_, s_stop);
     if (has_stop) {
       phase_ = Phase::StopHold;

@@ -33,8 +33,8 @@ max_lateral_accel_mps2: 1.5
 max_speed_mps: 8.4          # 30 km/h, the mine's safe limit (study: 21 km/h is close to the maximum)
 step_hz: 400
 driver:
-  lookahead_min_m: 4.0
-  lookahead_time_s: 0.9
+  lookahead_min_m: 3.0
+  lookahead_time_s: 0.7
   speed_gain_per_s: 1.5
   max_lateral_deviation_m: 1.0
   speed_variation_frac: 0.0
