@@ -19,9 +19,12 @@ void IcpOdometry::add_imu(const ImuSample& sample) { prior_.add_imu(sample); }
 std::optional<OdometryEstimate> IcpOdometry::add_radar(const RadarScan& scan) {
   // Dead reckoning first: its pose at this scan (held when it has no attitude yet).
   const std::optional<OdometryEstimate> dr = prior_.add_radar(scan);
-  const Iso3 D = dr ? make_iso(dr->q_W_B, dr->p_W) : D_prev_;
-  const Iso3 T_prior = started_ ? Iso3(T_W_B_ * D_prev_.inverse() * D) : D;
-  D_prev_ = D;
+  // Its increment since the previous scan; identity while it has no attitude (before the first
+  // AHRS sample), so its start never appears as a jump.
+  const std::optional<Iso3> D = dr ? std::optional<Iso3>(make_iso(dr->q_W_B, dr->p_W)) : std::nullopt;
+  const Iso3 increment = D && D_prev_ ? Iso3(D_prev_->inverse() * *D) : Iso3::Identity();
+  const Iso3 T_prior = started_ ? Iso3(T_W_B_ * increment) : D.value_or(Iso3::Identity());
+  if (D) D_prev_ = D;
 
   const std::vector<Vec3> source_B = transformed(preprocess(radar_points_R(scan), cfg_.preprocess), calib_.T_B_radar);
   bool fresh = true;

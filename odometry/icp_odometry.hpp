@@ -56,7 +56,7 @@ class IcpOdometry : public ScanMatcher {
   LocalMap map_;
   bool started_ = false;
   Iso3 T_W_B_ = Iso3::Identity();
-  Iso3 D_prev_ = Iso3::Identity();  // dead-reckoning pose at the previous scan
+  std::optional<Iso3> D_prev_;  // dead-reckoning pose at the previous scan
   RegistrationResult last_;
   int streak_ = 0;
   std::size_t failed_ = 0;

@@ -32,18 +32,19 @@ KeyframeOdometry::Frame KeyframeOdometry::make_frame(const RadarScan& scan) cons
 
 std::optional<OdometryEstimate> KeyframeOdometry::add_radar(const RadarScan& scan) {
   const std::optional<OdometryEstimate> dr = prior_.add_radar(scan);
-  const Iso3 D = dr ? make_iso(dr->q_W_B, dr->p_W) : D_prev_;
+  const std::optional<Iso3> D = dr ? std::optional<Iso3>(make_iso(dr->q_W_B, dr->p_W)) : std::nullopt;
   const Iso3& T_B_R = calib_.T_B_radar;
-  // The IMU+Doppler motion since the previous scan, in the radar frame.
-  const Iso3 delta_R = T_B_R.inverse() * D_prev_.inverse() * D * T_B_R;
-  D_prev_ = D;
+  // The IMU+Doppler motion since the previous scan, in the radar frame (identity while the prior
+  // has no attitude yet).
+  const Iso3 delta_R = D && D_prev_ ? Iso3(T_B_R.inverse() * D_prev_->inverse() * *D * T_B_R) : Iso3::Identity();
+  if (D) D_prev_ = D;
 
   auto frame = std::make_unique<Frame>(make_frame(scan));
   bool fresh = true;
   if (!started_) {
     // The first scan is the first keyframe, at the dead-reckoning pose (gravity-aligned by the AHRS).
     started_ = true;
-    T_W_Rkf_ = D * T_B_R;
+    T_W_Rkf_ = D.value_or(Iso3::Identity()) * T_B_R;
     prev_trans_ = Iso3::Identity();
     keyframe_ = std::move(frame);
     keyframes_ = 1;

@@ -81,7 +81,7 @@ class KeyframeOdometry : public ScanMatcher {
   std::unique_ptr<Frame> keyframe_;
   Iso3 T_W_Rkf_ = Iso3::Identity();
   Iso3 prev_trans_ = Iso3::Identity();  // T_kf_prev
-  Iso3 D_prev_ = Iso3::Identity();
+  std::optional<Iso3> D_prev_;  // dead-reckoning pose at the previous scan
   RegistrationResult last_;
   int streak_ = 0;
   std::size_t failed_ = 0, keyframes_ = 0;

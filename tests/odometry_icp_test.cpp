@@ -48,6 +48,17 @@ TEST(IcpOdometry, FourDofKeepsRollAndPitchOfTheImuAttitude) {
   }
 }
 
+TEST(IcpOdometry, ScansBeforeTheFirstImuSampleDoNotMakeThePriorJump) {
+  synth::SequenceOptions o = biased_radar();
+  o.imu_start_s = 1.0;  // ten scans without an attitude
+  IcpOdometry icp(default_icp_config(false), 1);
+  const synth::SequenceResult r = synth::run_tunnel_sequence(icp, o);
+  EXPECT_EQ(r.fresh, r.scans);
+  for (std::size_t k = 1; k < r.est.size(); ++k)
+    EXPECT_LT((r.est[k].translation() - r.est[k - 1].translation()).norm(), 0.5) << k;
+  EXPECT_LT(r.final_drift_pct, 1.5);
+}
+
 TEST(IcpOdometry, LosingTheMapLatchesDivergedAndKeepsEmittingPriorPoses) {
   IcpOdometryConfig cfg = default_icp_config(false);
   cfg.registration.min_inliers = 100000;  // no scan can ever register

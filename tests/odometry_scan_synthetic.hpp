@@ -199,6 +199,7 @@ struct SequenceOptions {
   Iso3 T_B_R = make_iso(Quat::Identity(), Vec3(1.2, 0.0, 0.6));
   std::uint64_t seed = 7;
   bool hall = false;  // Scene::hall instead of Scene::tunnel
+  double imu_start_s = 0.0;  // no IMU samples before this (the method starts without an attitude)
 };
 
 // Drives down a synthetic tunnel, feeding the method IMU samples and radar scans in arrival order.
@@ -216,7 +217,8 @@ SequenceResult run_tunnel_sequence(Method& method, const SequenceOptions& o) {
   const double dt_imu = 1.0 / o.imu_rate_hz;
   std::uint32_t seq = 0;
   for (double t = 0.1; t <= o.duration_s; t += 1.0 / o.radar_rate_hz, ++seq) {
-    for (; t_imu <= t; t_imu += dt_imu) method.add_imu(ideal_imu(traj, t_imu));
+    for (; t_imu <= t; t_imu += dt_imu)
+      if (t_imu >= o.imu_start_s) method.add_imu(ideal_imu(traj, t_imu));
     const TrajectoryState s = traj.state(t);
     RadarScan scan = radar_scan(scene, s.T_W_B() * o.T_B_R, radar_velocity_R(s, o.T_B_R), t, seq, o.sensor, rng);
     for (RadarPoint& p : scan.points) p.doppler *= static_cast<float>(o.doppler_scale);
