@@ -45,7 +45,7 @@ std::pair<unsigned, unsigned> png_size(const std::string& bytes) {
   return {be32(16), be32(20)};
 }
 
-// One synthetic run, reported once (plots take seconds), shared by the checks below.
+// One synthetic run folder per process (ctest runs each test in its own process).
 class ReportE2E : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -53,7 +53,6 @@ class ReportE2E : public ::testing::Test {
     fs::remove_all(out_);
     fs::create_directories(out_);
     run_ = new test::SyntheticRun(test::make_synthetic_run(out_));
-    report::write_report(out_);
   }
   static void TearDownTestSuite() {
     delete run_;
@@ -64,7 +63,36 @@ class ReportE2E : public ::testing::Test {
   static inline test::SyntheticRun* run_ = nullptr;
 };
 
-TEST_F(ReportE2E, PlotsAreFourValidPngs) {
+TEST_F(ReportE2E, ScriptNumbersMatchThePipelinesMetrics) {
+  // The plots recompute APE and RPE from the TUM files, interpolating the 100 Hz truth.tum at the
+  // estimate stamps; metrics.json scores against the exact truth there. They differ only by the
+  // interpolation's chord sagitta v²dt²/(8r) = 4.19² · 0.01² / 320 = 5.5e-6 m.
+  const std::string cmd = report::find_python() + " '" + report::plot_script_path().string() + "' '" +
+                          out_.string() + "' --stats";
+  const auto stats = nlohmann::json::parse(capture(cmd));
+  ASSERT_EQ(stats.size(), 3u);
+  for (const auto& [id, c] : run_->methods) {
+    SCOPED_TRACE(id);
+    const auto& s = stats.at(id);
+    EXPECT_NEAR(s["final_drift_pct"].get<double>(), c.final_drift_pct, 1e-5);
+    EXPECT_NEAR(s["ape_rmse_m"].get<double>(), c.ape_rmse_m, 1e-5);
+    // RPE over 1 m: two sagitta errors per pair → ≤ 1.1e-3 % of the step.
+    EXPECT_NEAR(s["rpe_1m_trans_pct_median"].get<double>(), c.rpe_1m_trans_pct_median, 1.2e-3);
+    EXPECT_NEAR(s["rpe_10m_trans_pct_median"].get<double>(), c.rpe_10m_trans_pct_median, 1.2e-4);
+    // Slerp is exact for a constant yaw rate.
+    EXPECT_NEAR(s["rpe_1m_rot_deg_median"].get<double>(), c.rpe_1m_rot_deg_median, 1e-6);
+    EXPECT_NEAR(s["rpe_10m_rot_deg_median"].get<double>(), c.rpe_10m_rot_deg_median, 1e-6);
+  }
+  // The closed form: the last estimate is 0.5 m (imu_doppler) or 3 m (icp) off the truth.
+  EXPECT_NEAR(stats["imu_doppler"]["final_drift_pct"].get<double>(), 100 * 0.5 / run_->distance_m, 1e-5);
+  EXPECT_NEAR(stats["icp"]["final_drift_pct"].get<double>(), 100 * 3.0 / run_->distance_m, 1e-5);
+  // A constant 0.5 m / 251 m drift rate is 0.2 % over every step.
+  EXPECT_NEAR(stats["imu_doppler"]["rpe_10m_trans_pct_median"].get<double>(), 100 * 0.5 / run_->distance_m, 2e-4);
+}
+
+TEST_F(ReportE2E, PlotsAreValidPngsAndThePageRendersInHeadlessChromium) {
+  report::write_report(out_);
+
   for (const char* f : kPlotFiles) {
     const std::string bytes = read_text(out_ / "plots" / f);
     const auto [w, h] = png_size(bytes);
@@ -79,33 +107,7 @@ TEST_F(ReportE2E, PlotsAreFourValidPngs) {
   EXPECT_EQ(report::list_plots(out_), (std::vector<std::string>(kPlotFiles.begin(), kPlotFiles.end())));
   const std::string md = read_text(out_ / "summary.md");
   for (const char* f : kPlotFiles) EXPECT_TRUE(contains(md, std::string("(plots/") + f + ")")) << f;
-}
 
-TEST_F(ReportE2E, ScriptNumbersMatchOdometryMetrics) {
-  // The plots recompute APE and RPE from the TUM files; they must show what metrics.json says.
-  const std::string cmd = report::find_python() + " '" + report::plot_script_path().string() + "' '" +
-                          out_.string() + "' --stats";
-  const auto stats = nlohmann::json::parse(capture(cmd));
-  ASSERT_EQ(stats.size(), 3u);
-  for (const auto& [id, r1] : run_->at_1m) {
-    SCOPED_TRACE(id);
-    const auto& r10 = run_->at_10m.at(id);
-    const auto& s = stats.at(id);
-    EXPECT_NEAR(s["final_drift_pct"].get<double>(), r1.final_drift_pct, 1e-9);
-    EXPECT_NEAR(s["ape_rmse_m"].get<double>(), r1.ape.trans_m.rmse, 1e-9);
-    EXPECT_NEAR(s["rpe_1m_trans_pct_median"].get<double>(), r1.rpe.trans_pct.median, 1e-7);
-    EXPECT_NEAR(s["rpe_1m_rot_deg_median"].get<double>(), r1.rpe.rot_deg.median, 1e-7);
-    EXPECT_NEAR(s["rpe_10m_trans_pct_median"].get<double>(), r10.rpe.trans_pct.median, 1e-7);
-    EXPECT_NEAR(s["rpe_10m_rot_deg_median"].get<double>(), r10.rpe.rot_deg.median, 1e-7);
-  }
-  // The closed form: the last estimate (t = 59.8 s of 59.9 s) is 0.5 m (imu_doppler) or 3 m (icp) off,
-  // times 59.8 / 59.9, over the matched truth path of 299 chords of the 40 m circle.
-  const double path_m = 299 * 2 * 40 * std::sin(M_PI * 0.2 / 60);
-  EXPECT_NEAR(stats["imu_doppler"]["final_drift_pct"].get<double>(), 100 * 0.5 * (59.8 / 59.9) / path_m, 1e-6);
-  EXPECT_NEAR(stats["icp"]["final_drift_pct"].get<double>(), 100 * 3.0 * (59.8 / 59.9) / path_m, 1e-6);
-}
-
-TEST_F(ReportE2E, RendersTableAndEveryImageInHeadlessChromium) {
   const std::string html = read_text(out_ / "report.html");
 
   // Self-contained: no external URL anywhere, every image an inline PNG, no scripts or links.

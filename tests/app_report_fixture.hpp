@@ -90,46 +90,47 @@ inline void write_metrics(const fs::path& out, const ojson& j) { write_text(out 
 
 // --- a full synthetic run ------------------------------------------------------------------------
 
-// Truth: a circle of radius 40 m driven once in 60 s at 10 Hz (251.3 m), yaw along the path.
-constexpr double kRadius_m = 40.0, kDuration_s = 60.0, kTruthDt_s = 0.1;
+// Truth: a circle of radius 40 m driven once in 60 s, yaw along the path; truth.tum at 100 Hz as
+// the pipeline writes it (sim.truth_rate_hz).
+constexpr double kRadius_m = 40.0, kDuration_s = 60.0, kTruthDt_s = 0.01;
+// Estimates at 16 Hz, off the truth's grid by 3 ms, as a radar's scan stamps are.
+constexpr double kScanDt_s = 0.0625, kScanOffset_s = 0.003;
 
 inline Quat yaw_quat(double yaw) { return Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())); }
 
-inline PoseTrajectory truth_loop() {
+inline StampedPose circle_pose(double t) {
+  const double th = 2 * M_PI * t / kDuration_s;
+  return {t, Vec3(kRadius_m * std::sin(th), kRadius_m - kRadius_m * std::cos(th), 0.0), yaw_quat(th)};
+}
+
+inline PoseTrajectory sample_circle(double t0, double dt, double t_end) {
   PoseTrajectory out;
-  const int n = int(std::lround(kDuration_s / kTruthDt_s));
-  for (int i = 0; i < n; ++i) {
-    const double t = i * kTruthDt_s, th = 2 * M_PI * t / kDuration_s;
-    out.push_back({t, Vec3(kRadius_m * std::sin(th), kRadius_m - kRadius_m * std::cos(th), 0.0), yaw_quat(th)});
-  }
+  for (int i = 0; t0 + i * dt <= t_end; ++i) out.push_back(circle_pose(t0 + i * dt));
   return out;
 }
 
-// An estimate at 5 Hz (every second truth pose), stamps offset by 2 ms (inside evo's 10 ms match
-// window), position error e(f) and extra yaw y(f) as functions of the path fraction f ∈ [0, 1].
-inline PoseTrajectory estimate_of(const PoseTrajectory& truth, const std::function<Vec3(double)>& e,
-                                  const std::function<double(double)>& yaw_err) {
-  PoseTrajectory out;
-  for (std::size_t i = 0; i < truth.size(); i += 2) {
-    const double f = truth[i].t / truth.back().t;
-    out.push_back({truth[i].t + 0.002, truth[i].p_W + e(f), (truth[i].q_W_B * yaw_quat(yaw_err(f))).normalized()});
-  }
-  return out;
-}
+// The truth at the scan stamps (exact, as the pipeline scores: docs/RUN.md).
+inline PoseTrajectory truth_at_scans() { return sample_circle(kScanOffset_s, kScanDt_s, kDuration_s - 0.1); }
+
+// The numbers the pipeline's suite computes for one estimate (sim/app/suite.cpp's rules).
+struct CppMetrics {
+  double final_drift_pct, ape_rmse_m, rpe_1m_trans_pct_median, rpe_1m_rot_deg_median, rpe_10m_trans_pct_median,
+      rpe_10m_rot_deg_median;
+};
 
 struct SyntheticRun {
-  // The C++ metrics of each estimate as read back from its TUM file, keyed by method id, with RPE
-  // pairs 1 m and 10 m apart on the truth.
-  std::map<std::string, metrics::EvalResult> at_1m, at_10m;
+  double distance_m = 0;  // truth path at the scan stamps
+  std::map<std::string, CppMetrics> methods;
 };
 
 // Writes OUT/: truth.tum, estimates/{imu_doppler,icp,ndt}.tum, metrics.json, scenario.resolved.yaml,
-// diagnostics/{scans,map_xy}.csv. imu_doppler drifts 0.5 m east over the loop (0.199 %), icp 3 m
-// north plus a slow yaw error (1.19 %), ndt diverges (quadratic error of 85 m, flagged).
+// diagnostics/{scans,map_xy}.csv. Errors as functions of the path fraction f ∈ [0, 1]: imu_doppler
+// drifts 0.5 m east (0.2 %), icp 3 m north plus a yaw error growing to 0.01 rad (1.2 %), ndt
+// diverges (quadratic error of 85 m, flagged).
 inline SyntheticRun make_synthetic_run(const fs::path& out) {
-  const PoseTrajectory truth = truth_loop();
   fs::create_directories(out / "estimates");
-  write_tum((out / "truth.tum").string(), truth);
+  write_tum((out / "truth.tum").string(), sample_circle(0.0, kTruthDt_s, kDuration_s - kTruthDt_s / 2));
+  const PoseTrajectory ref = truth_at_scans();
   struct Spec {
     std::string id;
     std::function<Vec3(double)> e;
@@ -143,34 +144,42 @@ inline SyntheticRun make_synthetic_run(const fs::path& out) {
       {"ndt", [](double f) { return Vec3(80 * f * f, 30 * f * f, 0); }, [](double f) { return 0.5 * f; }, true, 9.0},
   };
   SyntheticRun result;
+  result.distance_m = metrics::cumulative_distance(ref).back();
   ojson j;
   j["scenario"] = "synthetic_loop";
   j["seed"] = 3;
-  j["distance_m"] = metrics::cumulative_distance(truth).back();
-  j["duration_s"] = truth.back().t;
-  j["scans"] = int(truth.size() / 2);
+  j["distance_m"] = metrics::cumulative_distance(ref).back();
+  j["duration_s"] = kDuration_s;
+  j["scans"] = ref.size();
   j["sim"] = {{"wall_s", 0.8}, {"points_per_scan_median", 1000.0}};
   j["methods"] = ojson::object();
   for (const auto& s : specs) {
+    PoseTrajectory est;
+    for (const auto& r : ref) {
+      const double f = (r.t - ref.front().t) / (ref.back().t - ref.front().t);
+      est.push_back({r.t, r.p_W + s.e(f), (r.q_W_B * yaw_quat(s.yaw(f))).normalized()});
+    }
     const fs::path file = out / "estimates" / (s.id + ".tum");
-    write_tum(file.string(), estimate_of(truth, s.e, s.yaw));
-    const PoseTrajectory est = read_tum(file.string());
-    metrics::EvalOptions o;
-    o.align = metrics::Align::Origin;
-    o.delta_unit = metrics::DeltaUnit::Meters;
-    o.pairs_from_ref = true;
-    o.delta = 1.0;
-    const auto r1 = metrics::evaluate(truth, est, o);
-    o.delta = 10.0;
-    const auto r10 = metrics::evaluate(truth, est, o);
-    result.at_1m[s.id] = r1;
-    result.at_10m[s.id] = r10;
+    write_tum(file.string(), est);
+    est = read_tum(file.string());  // score what the file holds, 9 decimals
+    PoseTrajectory aligned = est;
+    metrics::align_trajectory(metrics::Align::Origin, ref, aligned);
+    const auto ape = metrics::ape(ref, aligned);
+    const auto r1 = metrics::rpe(ref, est, metrics::rpe_pairs(ref, 1.0, metrics::DeltaUnit::Meters, false, 0.1));
+    const auto r10 = metrics::rpe(ref, est, metrics::rpe_pairs(ref, 10.0, metrics::DeltaUnit::Meters, false, 0.1));
+    const double drift = metrics::final_drift_pct(ref, est);
+    result.methods[s.id] = {drift,
+                            ape.trans_m.rmse,
+                            r1.trans_pct.median,
+                            r1.rot_deg.median,
+                            r10.trans_pct.median,
+                            r10.rot_deg.median};
     ojson m;
-    m["final_drift_pct"] = r1.final_drift_pct;
-    m["ape_trans_m"] = to_json(r1.ape.trans_m);
-    m["rpe_1m"] = {{"trans_pct", to_json(r1.rpe.trans_pct)}, {"rot_deg", to_json(r1.rpe.rot_deg)}};
-    m["rpe_10m"] = {{"trans_pct", to_json(r10.rpe.trans_pct)}, {"rot_deg", to_json(r10.rpe.rot_deg)}};
-    m["kitti"] = to_json(r1.kitti);
+    m["final_drift_pct"] = drift;
+    m["ape_trans_m"] = to_json(ape.trans_m);
+    m["rpe_1m"] = {{"trans_pct", to_json(r1.trans_pct)}, {"rot_deg", to_json(r1.rot_deg)}};
+    m["rpe_10m"] = {{"trans_pct", to_json(r10.trans_pct)}, {"rot_deg", to_json(r10.rot_deg)}};
+    m["kitti"] = to_json(metrics::kitti(ref, est));
     m["nees"] = nullptr;
     m["runtime_ms_per_scan"] = s.runtime_ms;
     m["diverged"] = s.diverged;
@@ -180,10 +189,10 @@ inline SyntheticRun make_synthetic_run(const fs::path& out) {
   write_text(out / "scenario.resolved.yaml", "name: synthetic_loop\nseed: 3\nworld: { kind: carpark }\n");
   std::string scans = "seq,t_meas,stamp,arrival,points,speed_mps,doppler_noise_rms_mps,ghosts,clutter\n";
   const double speed = 2 * M_PI * kRadius_m / kDuration_s;
-  for (std::size_t i = 0; i < truth.size(); i += 2) {
-    const double t = truth[i].t;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const double t = ref[i].t;
     char line[200];
-    std::snprintf(line, sizeof line, "%zu,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%d,%d\n", i / 2, t, t + 0.004, t + 0.1,
+    std::snprintf(line, sizeof line, "%zu,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%d,%d\n", i, t, t + 0.004, t + 0.1,
                   1000 + int(50 * std::sin(t)), speed + 0.2 * std::sin(0.5 * t), 0.02 + 0.005 * std::cos(t), 12, 30);
     scans += line;
   }

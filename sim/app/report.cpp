@@ -109,7 +109,7 @@ std::string fmt(const char* format, double v) {
   std::snprintf(buf, sizeof buf, format, v);
   return buf;
 }
-const char* kDash = "–";
+constexpr const char* kDash = "–";
 std::string cell(const std::optional<double>& v, const char* format) { return v ? fmt(format, *v) : kDash; }
 std::string pct(double v) { return fmt("%.2f", v) + " %"; }
 std::string code(const std::string& id) { return "`" + id + "`"; }
@@ -318,14 +318,17 @@ RunSummary read_run_summary(const fs::path& out) {
     s.id = id;
     s.final_drift_pct = r.number_or_null(m, p, "final_drift_pct");
     s.ape_rmse_m = r.stat(m, p, "ape_trans_m", "rmse");
-    for (const char* step : {"rpe_1m", "rpe_10m"}) {
-      const json& rp = r.at(m, p, step);
-      if (!rp.is_object()) r.fail(p + "." + step, "must be an object {trans_pct, rot_deg}");
-      const std::string ps = p + "." + step;
-      auto& trans = std::string(step) == "rpe_1m" ? s.rpe_1m_trans_pct_median : s.rpe_10m_trans_pct_median;
-      auto& rot = std::string(step) == "rpe_1m" ? s.rpe_1m_rot_deg_median : s.rpe_10m_rot_deg_median;
-      trans = r.stat(rp, ps, "trans_pct", "median");
-      rot = r.stat(rp, ps, "rot_deg", "median");
+    struct Step {
+      const char* key;
+      std::optional<double>*trans, *rot;
+    };
+    for (const Step& st : {Step{"rpe_1m", &s.rpe_1m_trans_pct_median, &s.rpe_1m_rot_deg_median},
+                           Step{"rpe_10m", &s.rpe_10m_trans_pct_median, &s.rpe_10m_rot_deg_median}}) {
+      const std::string ps = p + "." + st.key;
+      const json& rp = r.at(m, p, st.key);
+      if (!rp.is_object()) r.fail(ps, "must be an object {trans_pct, rot_deg}");
+      *st.trans = r.stat(rp, ps, "trans_pct", "median");
+      *st.rot = r.stat(rp, ps, "rot_deg", "median");
     }
     s.runtime_ms_per_scan = r.number_or_null(m, p, "runtime_ms_per_scan");
     const json& dv = r.at(m, p, "diverged");

@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 """Plots of a finished raydar run, drawn from its output folder alone.
 
-usage: report.py OUT [--stats] [--t-max-diff S]
+usage: report.py OUT [--stats]
 
 Reads OUT/metrics.json (method list, diverged flags, scenario name), OUT/truth.tum,
 OUT/estimates/<method>.tum and, when present, OUT/diagnostics/scans.csv and
 OUT/diagnostics/map_xy.csv. Writes OUT/plots/{trajectories,ape,rpe,speed_doppler}.png, each
 through a temporary file and a rename. With --stats it writes no plots and prints, as JSON, the
 numbers the plots show (APE RMSE, RPE medians, final drift) so they can be checked against
-metrics.json. The metric rules are evo's, as docs/METRICS.md states them.
+metrics.json. The rules are the pipeline's (docs/RUN.md): truth at each estimate's stamp, origin
+alignment, RPE pairs by evo's consecutive metre rule on the truth (docs/METRICS.md).
 """
 import csv
 import json
@@ -97,25 +98,27 @@ def rot_angle_deg(R):
     return np.degrees(np.arctan2(sin, cos))
 
 
-def associate(ref, est, max_diff):
-    """evo's nearest-stamp association: the shorter trajectory's stamps drive (the estimate when
-    both are equally long); ties go to the earlier pose. Returns index arrays (i_ref, i_est)."""
-    t_ref, t_est = ref[0], est[0]
-    est_longer = len(t_est) > len(t_ref)
-    t_long, t_short = (t_est, t_ref) if est_longer else (t_ref, t_est)
-    if len(t_long) == 0 or len(t_short) == 0:
-        return np.zeros(0, int), np.zeros(0, int)
-    k = np.searchsorted(t_long, t_short, side="left")
-    lo = np.clip(k - 1, 0, len(t_long) - 1)
-    hi = np.clip(k, 0, len(t_long) - 1)
-    gap_lo = np.abs(t_long[lo] - t_short)
-    gap_hi = np.abs(t_long[hi] - t_short)
-    best = np.where(gap_hi < gap_lo, hi, lo)
-    gap = np.minimum(gap_lo, gap_hi)
-    keep = gap <= max_diff
-    i_short = np.nonzero(keep)[0]
-    i_long = best[keep]
-    return (i_short, i_long) if est_longer else (i_long, i_short)
+def truth_at(truth, t):
+    """The truth at the estimate stamps t, as the pipeline scores it (docs/RUN.md: the truth sampled
+    at each estimate's own time, clamped to the truth's span): truth.tum interpolated linearly in
+    position and by slerp in rotation. At 100 Hz truth the interpolation error is the chord's
+    sagitta, v²·dt²/(8·r), micrometres for a vehicle."""
+    tt, p, q = truth
+    tc = np.clip(t, tt[0], tt[-1])
+    k = np.clip(np.searchsorted(tt, tc, side="right") - 1, 0, len(tt) - 2)
+    u = (tc - tt[k]) / (tt[k + 1] - tt[k])
+    pos = p[k] + u[:, None] * (p[k + 1] - p[k])
+    q0, q1 = q[k], q[k + 1].copy()
+    dot = np.sum(q0 * q1, axis=1)
+    q1[dot < 0] *= -1  # shortest arc
+    theta = np.arccos(np.clip(np.abs(dot), 0.0, 1.0))
+    sin = np.sin(theta)
+    small = sin < 1e-9
+    safe = np.where(small, 1.0, sin)
+    w0 = np.where(small, 1.0 - u, np.sin((1.0 - u) * theta) / safe)
+    w1 = np.where(small, u, np.sin(u * theta) / safe)
+    qi = w0[:, None] * q0 + w1[:, None] * q1
+    return pos, qi / np.linalg.norm(qi, axis=1, keepdims=True)
 
 
 def origin_align(p_ref0, R_ref0, p_est, R_est):
@@ -159,14 +162,14 @@ def rpe(p_ref, R_ref, p_est, R_est, s_ref, delta):
     return trans_pct, rot_angle_deg(E_R)
 
 
-def evaluate(truth, est, max_diff):
-    """Everything the plots need for one method, on the associated, origin-aligned poses."""
-    ir, ie = associate(truth, est, max_diff)
-    if len(ir) < 2:
+def evaluate(truth, est):
+    """Everything the plots need for one method: the truth at its stamps, origin-aligned poses."""
+    if len(est[0]) < 2:
         return None
-    t = truth[0][ir]
-    p_ref, R_ref = truth[1][ir], quat_to_rot(truth[2][ir])
-    p_est, R_est = est[1][ie], quat_to_rot(est[2][ie])
+    t = est[0]
+    p_ref, q_ref = truth_at(truth, t)
+    R_ref = quat_to_rot(q_ref)
+    p_est, R_est = est[1], quat_to_rot(est[2])
     p_est, R_est = origin_align(p_ref[0], R_ref[0], p_est, R_est)
     s_ref = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p_ref, axis=0), axis=1))])
     ape = np.linalg.norm(p_est - p_ref, axis=1)
@@ -202,7 +205,7 @@ def read_csv_columns(path, required):
     return {c: data[:, k] for k, c in enumerate(required)}
 
 
-def load_run(out, max_diff):
+def load_run(out):
     metrics_path = os.path.join(out, "metrics.json")
     try:
         with open(metrics_path) as f:
@@ -223,10 +226,9 @@ def load_run(out, max_diff):
         if not os.path.exists(path):
             print(f"report.py: {path} missing, {mid} left out of the plots", file=sys.stderr)
             continue
-        res = evaluate(truth, read_tum(path), max_diff)
+        res = evaluate(truth, read_tum(path))
         if res is None:
-            print(f"report.py: {path}: fewer than 2 poses match truth.tum within {max_diff} s, "
-                  f"{mid} left out of the plots", file=sys.stderr)
+            print(f"report.py: {path}: fewer than 2 poses, {mid} left out of the plots", file=sys.stderr)
             continue
         res.update(id=mid, diverged=bool(m.get("diverged", False)), color=color_of(mid, k))
         runs.append(res)
@@ -253,7 +255,6 @@ def label_of(run):
 
 
 def plot_trajectories(out, title, truth, runs, map_xy):
-    fig, ax = plt.subplots(figsize=(8.5, 7))
     # Limits from the truth and the methods that kept track: a diverged estimate must not shrink
     # the picture of everything else to a dot.
     xy = [truth[1][:, :2]] + [r["p_est"][:, :2] for r in runs if not r["diverged"]]
@@ -261,6 +262,9 @@ def plot_trajectories(out, title, truth, runs, map_xy):
     lo, hi = allxy.min(axis=0), allxy.max(axis=0)
     margin = 0.08 * max(hi[0] - lo[0], hi[1] - lo[1], 1.0)
     lo, hi = lo - margin, hi + margin
+    # The figure takes the route's shape (equal axes), within readable bounds.
+    aspect = (hi[1] - lo[1]) / (hi[0] - lo[0])
+    fig, ax = plt.subplots(figsize=(8.5, float(np.clip(7.5 * aspect + 0.8, 4.0, 9.0))))
     if map_xy is not None and len(map_xy["x"]):
         inside = ((map_xy["x"] >= lo[0]) & (map_xy["x"] <= hi[0]) & (map_xy["y"] >= lo[1]) & (map_xy["y"] <= hi[1]))
         ax.scatter(map_xy["x"][inside], map_xy["y"][inside], s=0.6, c="0.72", lw=0, rasterized=True,
@@ -365,20 +369,12 @@ def median_or_none(v):
 
 
 def main(argv):
-    args = [a for a in argv if not a.startswith("--")]
+    args = [a for a in argv if a != "--stats"]
     stats_only = "--stats" in argv
-    max_diff = 0.01
-    if "--t-max-diff" in argv:
-        k = argv.index("--t-max-diff")
-        try:
-            max_diff = float(argv[k + 1])
-        except (IndexError, ValueError):
-            raise ReportError("--t-max-diff needs a number of seconds")
-        args.remove(argv[k + 1])
-    if len(args) != 1:
-        raise ReportError("usage: report.py OUT [--stats] [--t-max-diff S]")
+    if len(args) != 1 or args[0].startswith("--"):
+        raise ReportError("usage: report.py OUT [--stats]")
     out = args[0]
-    metrics, truth, runs = load_run(out, max_diff)
+    metrics, truth, runs = load_run(out)
     if stats_only:
         stats = {r["id"]: {
             "final_drift_pct": r["final_drift_pct"],
