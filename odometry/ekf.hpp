@@ -32,7 +32,6 @@
 #include <vector>
 
 #include "odometry/ego_velocity.hpp"
-#include "odometry/imu_history.hpp"
 #include "odometry/method.hpp"
 #include "sim/rng.hpp"
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sim/so3.hpp"
+
 namespace raydar {
 
 ImuDoppler::ImuDoppler(ImuDopplerConfig cfg, std::uint64_t seed)
@@ -9,7 +11,31 @@ ImuDoppler::ImuDoppler(ImuDopplerConfig cfg, std::uint64_t seed)
 
 void ImuDoppler::set_calibration(const Calibration& calib) { calib_ = calib; }
 
-void ImuDoppler::add_imu(const ImuSample& sample) { imu_.add(sample); }
+void ImuDoppler::add_imu(const ImuSample& sample) {
+  if (sample.has_orientation) {
+    imu_.add(sample);
+    return;
+  }
+  // No AHRS output (`ahrs.mode: none`): integrate the gyro from a gravity-levelled start instead
+  // (roll and pitch from the first specific force, body heading 0), so the method still runs.
+  ImuSample s = sample;
+  if (!gyro_started_) {
+    const Vec3& f = s.accel_mps2;
+    const double roll = std::atan2(f.y(), f.z());
+    const double pitch = std::atan2(-f.x(), std::hypot(f.y(), f.z()));
+    const Mat3 R_rp = (Eigen::AngleAxisd(pitch, Vec3::UnitY()) * Eigen::AngleAxisd(roll, Vec3::UnitX())).toRotationMatrix();
+    const Vec3 fwd = R_rp * calib_.T_B_imu.linear().transpose() * Vec3::UnitX();  // body x, heading 0
+    q_N_S_gyro_ = Quat(Eigen::AngleAxisd(-std::atan2(fwd.y(), fwd.x()), Vec3::UnitZ()).toRotationMatrix() * R_rp);
+    gyro_started_ = true;
+  } else if (s.stamp > last_gyro_.stamp) {
+    const Vec3 w = 0.5 * (last_gyro_.gyro_rps + s.gyro_rps);
+    q_N_S_gyro_ = (q_N_S_gyro_ * so3::exp(w * (s.stamp - last_gyro_.stamp))).normalized();
+  }
+  last_gyro_ = s;
+  s.has_orientation = true;
+  s.q_N_S = q_N_S_gyro_;
+  imu_.add(s);
+}
 
 std::optional<OdometryEstimate> ImuDoppler::add_radar(const RadarScan& scan) {
   const double t = scan.stamp + cfg_.stamp_offset_s;

@@ -5,7 +5,8 @@
 // its estimates carry no covariance (has_covariance() is false).
 //
 // The world frame is the AHRS's navigation frame N (gravity-aligned, heading unreferenced); the
-// first estimated pose sits at the origin. The scan-matching methods reuse this class for their
+// first estimated pose sits at the origin. Without AHRS output the gyro is integrated from a
+// gravity-levelled start instead. The scan-matching methods reuse this class for their
 // IMU+Doppler prior: feed it the same stream, then query pose_at() / increment().
 #include <cstddef>
 #include <deque>
@@ -67,6 +68,9 @@ class ImuDoppler : public OdometryMethod {
   std::deque<StampedPose> poses_;
   EgoVelocityResult last_ev_;
   std::size_t failed_ = 0;
+  bool gyro_started_ = false;  // gyro-integrated attitude when the IMU has no AHRS output
+  ImuSample last_gyro_;
+  Quat q_N_S_gyro_ = Quat::Identity();
 };
 
 }  // namespace raydar

@@ -166,3 +166,24 @@ TEST(ImuDoppler, NoEstimateBeforeTheFirstAhrsSample) {
 
 }  // namespace
 }  // namespace raydar
+
+namespace raydar {
+namespace {
+
+TEST(ImuDoppler, WithoutAhrsOutputIntegratesTheGyro) {
+  Stream s;
+  for (ImuSample& m : s.imu) m.has_orientation = false;
+  ImuDoppler m;
+  const auto est = synth::replay(m, s.calib, s.imu, s.scans);
+  ASSERT_EQ(est.size(), s.scans.size());
+  // The drive starts level-ish at heading 0, so N ≈ W; trapezoidal gyro integration at 400 Hz
+  // keeps the attitude within 1e-5 rad over the 36 s drive.
+  for (const OdometryEstimate& e : est)
+    ASSERT_LT(so3::angle(e.q_W_B * s.truth.pose(e.t).q_W_B.conjugate()), 1e-5) << e.t;
+  const Vec3 p0 = s.truth.pose(est.front().t).p_W;
+  const double L = synth::path_length(s.truth, est.front().t, est.back().t);
+  EXPECT_LT((est.back().p_W - (s.truth.pose(est.back().t).p_W - p0)).norm(), 1e-4 * L);
+}
+
+}  // namespace
+}  // namespace raydar
