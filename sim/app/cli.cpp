@@ -15,10 +15,14 @@ int run(int argc, char** argv) {
     Action a = make(app);
     verbs.emplace_back(app.get_subcommands({})[before], std::move(a));
   };
-  add(add_eval);
+  add(add_run);
   add(add_world);
-  add(add_report);
   add(add_drive);
+  add(add_simulate);
+  add(add_odometry);
+  add(add_eval);
+  add(add_report);
+  add(add_sweep);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,6 +9,10 @@ namespace raydar::cli {
 using Action = std::function<int()>;
 
 Action add_eval(CLI::App& app);
+Action add_run(CLI::App& app);
+Action add_simulate(CLI::App& app);
+Action add_odometry(CLI::App& app);
+Action add_sweep(CLI::App& app);
 Action add_world(CLI::App& app);
 Action add_report(CLI::App& app);
 Action add_drive(CLI::App& app);

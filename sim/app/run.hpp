@@ -1,0 +1,43 @@
+#pragma once
+// The run pipeline: world → drive → sense → odometry suite → metrics → report, streaming over
+// windows of scans so memory stays bounded however long the route.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace raydar {
+
+enum class RunStage { World, Drive, Simulate, Run };
+
+struct RunRequest {
+  std::string scenario_path;
+  std::vector<std::string> overrides;  // --set key=value
+  std::filesystem::path out;
+  RunStage stage = RunStage::Run;
+  bool force = false;     // replace an existing OUT
+  bool progress = false;  // a progress line on stderr
+  bool plots = true;      // run the matplotlib report (stage Run)
+};
+
+// Runs the request, writing OUT atomically (a temporary sibling renamed at the end).
+void run_scenario(const RunRequest& req);
+
+// Loads the scenario with its overrides and parses every section (the world's too when
+// `build_world`, which generates it), throwing UsageError on any bad or unknown key. Nothing is written.
+void validate_scenario(const std::string& scenario_path, const std::vector<std::string>& overrides, bool build_world);
+
+// Helpers for atomic output folders, shared by every verb that writes one.
+class StagingDir {
+ public:
+  // Creates a fresh temporary sibling of `out`; throws UsageError if `out` exists and !force.
+  StagingDir(const std::filesystem::path& out, bool force);
+  ~StagingDir();  // removes the temporary folder unless commit() ran
+  const std::filesystem::path& path() const { return tmp_; }
+  void commit();  // renames the temporary folder to `out` (replacing it when forced)
+
+ private:
+  std::filesystem::path out_, tmp_;
+  bool force_ = false, done_ = false;
+};
+
+}  // namespace raydar

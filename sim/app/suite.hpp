@@ -1,0 +1,60 @@
+#pragma once
+// The odometry suite as the pipeline and `raydar odometry` run it: the selected methods fed the
+// same measurement stream (in parallel over methods), then scored against exact truth.
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "odometry/method.hpp"
+#include "odometry/methods.hpp"
+#include "sim/config.hpp"
+#include "sim/trajectory.hpp"
+
+namespace raydar {
+
+// One stream event: what a bag replay delivers next.
+struct StreamEvent {
+  const ImuSample* imu = nullptr;  // exactly one of the two is set
+  const RadarScan* scan = nullptr;
+};
+
+class OdometrySuite {
+ public:
+  // Builds every method (so each one's `odometry.<id>` parameters are parsed and checked) and
+  // keeps the `selected` ones.
+  OdometrySuite(const std::vector<std::string>& selected, const ConfigNode& odometry_section, std::uint64_t seed);
+
+  void set_calibration(const Calibration& calib);
+  // Feeds events (in arrival order) to every method, methods in parallel (TBB).
+  void feed(const std::vector<StreamEvent>& events);
+
+  std::size_t size() const { return runs_.size(); }
+  const std::string& id(std::size_t i) const { return runs_[i].id; }
+  const std::vector<OdometryEstimate>& estimates(std::size_t i) const { return runs_[i].estimates; }
+
+  // Writes estimates/<id>.tum into `dir`.
+  void write_estimates(const std::filesystem::path& dir) const;
+  // metrics.json's "methods" object: per method final drift, APE, RPE 1 m / 10 m, KITTI, NEES,
+  // runtime, diverged (docs/RUN.md states the divergence rule). With no truth, metrics are null.
+  nlohmann::ordered_json evaluate(const Trajectory* truth) const;
+  // Wall seconds each method spent, by id.
+  nlohmann::ordered_json busy_seconds() const;
+
+ private:
+  struct Run {
+    std::string id;
+    std::unique_ptr<OdometryMethod> method;
+    std::vector<OdometryEstimate> estimates;
+    double busy_s = 0.0;
+    std::size_t scans = 0;
+  };
+  nlohmann::ordered_json evaluate_one(const Run& m, const Trajectory* truth) const;
+  std::vector<Run> runs_;
+};
+
+// Distance travelled along the truth from its start to each of the given (sorted) times.
+std::vector<double> truth_distance_at(const Trajectory& truth, const std::vector<double>& times);
+
+}  // namespace raydar
