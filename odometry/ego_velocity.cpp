@@ -41,7 +41,9 @@ void gate(const RadarScan& scan, const EgoVelocityConfig& cfg, Targets& t) {
   t.obs.reserve(n);
   t.index.reserve(n);
   const double tan_az = std::tan(std::min(cfg.max_azimuth_deg, 89.999) * kDeg);
-  const double max_el = cfg.max_elevation_deg * kDeg;
+  const bool el_gate = cfg.max_elevation_deg < 90.0;
+  const double tan_el = std::tan(std::min(cfg.max_elevation_deg, 89.999) * kDeg);
+  const double tan2_el = tan_el * tan_el;
   const bool az_gate = cfg.max_azimuth_deg < 180.0;
   for (std::size_t i = 0; i < n; ++i) {
     const RadarPoint& p = scan.points[i];
@@ -56,7 +58,8 @@ void gate(const RadarScan& scan, const EgoVelocityConfig& cfg, Targets& t) {
                                       : !(std::abs(std::atan2(py, px)) < cfg.max_azimuth_deg * kDeg))
         continue;
     }
-    if (!(std::abs(std::atan2(pz, std::sqrt(rho2))) < max_el)) continue;
+    // |atan2(z, ρ)| < max_el  ⇔  z² < tan²(max_el) ρ² (for max_el < 90°): no atan2 per point.
+    if (el_gate && !(pz * pz < tan2_el * rho2)) continue;
     if (!(pz > cfg.min_z_m && pz < cfg.max_z_m)) continue;
     if (!std::isfinite(p.doppler)) continue;
     const double inv = 1.0 / r;
