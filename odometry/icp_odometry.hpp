@@ -27,8 +27,16 @@ struct IcpOdometryConfig {
   double sensor_max_range_m = 42.0;  // map kept within this radius of the vehicle (Hugin short range)
   // Matching (libpointmatcher force4DOF test config: KDTree maxDist 1.5 m, TrimmedDist 0.80,
   // Differential 0.001 rad / 0.01 m, Counter 100, Bound 0.5 rad / 2 m).
-  RegistrationConfig registration{.max_iterations = 100, .rotation_eps_rad = 1e-3, .translation_eps_m = 1e-2,
-                                  .max_correspondence_distance_m = 1.5, .trim_ratio = 0.8, .min_inliers = 30};
+  RegistrationConfig registration = [] {
+    RegistrationConfig r;
+    r.max_iterations = 100;
+    r.rotation_eps_rad = 1e-3;
+    r.translation_eps_m = 1e-2;
+    r.max_correspondence_distance_m = 1.5;
+    r.trim_ratio = 0.8;
+    r.min_inliers = 30;
+    return r;
+  }();
   double max_correction_rotation_rad = 0.5;  // a larger correction of the prior is a failure
   double max_correction_translation_m = 2.0;
   int divergence_streak = 8;  // this many failed registrations in a row latch diverged()

@@ -40,8 +40,15 @@ struct KeyframeOdometryConfig {
   NdtMapConfig ndt;
   double ndt_outlier_ratio = 0.55;
   // 4DRadarSLAM launch: ε_t 0.1, rotation ε 2e-3 (class default), 64 iterations, max corr 2.0 m.
-  RegistrationConfig registration{.max_iterations = 64, .rotation_eps_rad = 2e-3, .translation_eps_m = 0.1,
-                                  .max_correspondence_distance_m = 2.0, .min_inliers = 30};
+  RegistrationConfig registration = [] {
+    RegistrationConfig r;
+    r.max_iterations = 64;
+    r.rotation_eps_rad = 2e-3;
+    r.translation_eps_m = 0.1;
+    r.max_correspondence_distance_m = 2.0;
+    r.min_inliers = 30;
+    return r;
+  }();
   double keyframe_delta_trans_m = 0.5;
   double keyframe_delta_angle_rad = 0.2612;  // 15°
   bool transform_thresholding = true;

@@ -168,7 +168,6 @@ TEST(GicpFactor, JacobianAndGradientMatchFiniteDifferences) {
   PointCloud target, source;
   target.points = {Vec3(1, 2, 3), Vec3(-1, 0.5, 2)};
   source.points = {Vec3(0.5, 1.5, 2.0), Vec3(-1.2, 0.1, 1.0)};
-  Rng rng = Rng::stream(4, "gicp-fd");
   for (int i = 0; i < 2; ++i) {
     Mat3 A = Mat3::Random();
     target.covs.push_back(plane_regularized(A * A.transpose()));

@@ -195,7 +195,11 @@ struct SequenceOptions {
   double radar_rate_hz = 10.0;
   double imu_rate_hz = 200.0;
   double doppler_scale = 1.0;  // a biased radar: every Doppler multiplied by this
-  SensorModel sensor{.rays = 3000};
+  SensorModel sensor = [] {
+    SensorModel m;
+    m.rays = 3000;
+    return m;
+  }();
   Iso3 T_B_R = make_iso(Quat::Identity(), Vec3(1.2, 0.0, 0.6));
   std::uint64_t seed = 7;
   bool hall = false;  // Scene::hall instead of Scene::tunnel
