@@ -168,11 +168,15 @@ TEST(GicpFactor, JacobianAndGradientMatchFiniteDifferences) {
   PointCloud target, source;
   target.points = {Vec3(1, 2, 3), Vec3(-1, 0.5, 2)};
   source.points = {Vec3(0.5, 1.5, 2.0), Vec3(-1.2, 0.1, 1.0)};
+  Rng rng = Rng::stream(4, "gicp-fd");
+  const auto random_spd = [&rng] {
+    Mat3 A;
+    for (int k = 0; k < 9; ++k) A(k / 3, k % 3) = rng.uniform(-1, 1);
+    return plane_regularized(A * A.transpose());
+  };
   for (int i = 0; i < 2; ++i) {
-    Mat3 A = Mat3::Random();
-    target.covs.push_back(plane_regularized(A * A.transpose()));
-    Mat3 B = Mat3::Random();
-    source.covs.push_back(plane_regularized(B * B.transpose()));
+    target.covs.push_back(random_spd());
+    source.covs.push_back(random_spd());
   }
   const KdTree tree(target.points);
   const RadarCovarianceModel radar{0.86, 0.5, 1.0, RadarCovarianceModel::Axes::AsCoded};
