@@ -139,7 +139,10 @@ Action add_drive(CLI::App& app) {
                     {"max_mps", s.max_speed_mps},
                     {"start_standstill_s", s.start_standstill_s},
                     {"start_standstill_max_mps", s.start_standstill_max_speed_mps}};
-      j["route"] = {{"lateral_rms_m", s.lateral_rms_m}, {"lateral_max_m", s.lateral_max_m}};
+      j["route"] = {{"lateral_rms_m", s.lateral_rms_m},
+                    {"lateral_max_m", s.lateral_max_m},
+                    {"body_contact_steps", s.body_contact_steps},
+                    {"first_body_contact_t", s.first_body_contact_t}};
       j["truth_fit"] = {{"accel_rms_mps2", s.accel_fit_rms_mps2},
                         {"accel_max_mps2", s.accel_fit_max_mps2},
                         {"accel_signal_rms_mps2", s.accel_rms_mps2},
