@@ -59,11 +59,11 @@ TEST(ReportSummary, DopplerAgainstScanMatchingComparesTheBestOfEachFamily) {
   const auto s = joined(report::summary_sentences(report::read_run_summary(dir.path)));
   // Best non-diverged Doppler: imu_doppler 0.30 %; best scan matcher: icp_4dof 0.90 % → 3.0×.
   EXPECT_TRUE(contains(s, "In final drift the Doppler methods win: the best of them (`imu_doppler`, 0.30 %) is 3.0× "
-                          "less than the best scan matcher (`icp_4dof`, 0.90 %)."))
+                          "lower than the best scan matcher (`icp_4dof`, 0.90 %)."))
       << s;
   // RPE 10 m rotation: imu_doppler 0.150 deg against icp_4dof 0.380 deg → 2.5×.
   EXPECT_TRUE(contains(s, "In RPE 10 m rotation (median) the Doppler methods win: the best of them (`imu_doppler`, "
-                          "0.150 deg) is 2.5× less than the best scan matcher (`icp_4dof`, 0.380 deg)."))
+                          "0.150 deg) is 2.5× lower than the best scan matcher (`icp_4dof`, 0.380 deg)."))
       << s;
   EXPECT_TRUE(contains(s, "Fastest: `imu_doppler` at 0.05 ms per scan.")) << s;
   // imu_doppler also has the lowest APE among the non-diverged: no separate APE sentence.
@@ -83,7 +83,7 @@ TEST(ReportSummary, CarParkLikeRunSaysScanMatchingWinsRotation) {
                           "1.80 %) are about the same."))
       << s;
   EXPECT_TRUE(contains(s, "In RPE 10 m rotation (median) scan matching wins: the best scan matcher (`icp`, 0.400 deg) "
-                          "is 2.8× less than the best Doppler method (`ekf`, 1.120 deg)."))
+                          "is 2.8× lower than the best Doppler method (`ekf`, 1.120 deg)."))
       << s;
   EXPECT_TRUE(contains(s, "No method diverged.")) << s;
   // icp wins on drift and on APE: no APE sentence.
@@ -110,10 +110,10 @@ TEST(ReportSummary, RatioOfNearZeroNumbersIsNotQuoted) {
                                                 {"icp", 0.50, 1.00, {}, {}, {}, 0.3, 5.0, false},
                                             }));
   const auto s = joined(report::summary_sentences(report::read_run_summary(dir.path)));
-  EXPECT_TRUE(contains(s, "the best of them (`imu_doppler`, 0.000 deg) is more than 100× less than the best scan "
+  EXPECT_TRUE(contains(s, "the best of them (`imu_doppler`, 0.000 deg) is more than 100× lower than the best scan "
                           "matcher (`icp`, 0.300 deg)."))
       << s;
-  EXPECT_TRUE(contains(s, "(`imu_doppler`, 0.01 %) is 50.0× less than the best scan matcher (`icp`, 0.50 %).")) << s;
+  EXPECT_TRUE(contains(s, "(`imu_doppler`, 0.01 %) is 50.0× lower than the best scan matcher (`icp`, 0.50 %).")) << s;
 }
 
 TEST(ReportSummary, EveryMethodDivergedMeansNoWinner) {

@@ -126,10 +126,10 @@ std::optional<std::size_t> best_of(const RunSummary& run, Get get, Keep keep) {
   return best;
 }
 
-// "5.2× less" for worse/better; beyond 100× the ratio of two small numbers says nothing more.
-std::string times_less(double better, double worse) {
-  if (!(better > 0) || worse >= 100 * better) return "more than 100× less";
-  return fmt("%.1f", worse / better) + "× less";
+// "5.2× lower" for worse/better; beyond 100× the ratio of two small numbers says nothing more.
+std::string times_lower(double better, double worse) {
+  if (!(better > 0) || worse >= 100 * better) return "more than 100× lower";
+  return fmt("%.1f", worse / better) + "× lower";
 }
 
 // Sentence comparing the best Doppler method with the best scan matcher on `get` (lower is better).
@@ -158,9 +158,9 @@ std::optional<std::string> family_sentence(const RunSummary& run, Get get, const
     return "In " + what + " the best Doppler method (" + dd + ") and the best scan matcher (" + ss +
            ") are about the same.";
   if (vd < vs)
-    return "In " + what + " the Doppler methods win: the best of them (" + dd + ") is " + times_less(vd, vs) +
+    return "In " + what + " the Doppler methods win: the best of them (" + dd + ") is " + times_lower(vd, vs) +
            " than the best scan matcher (" + ss + ").";
-  return "In " + what + " scan matching wins: the best scan matcher (" + ss + ") is " + times_less(vs, vd) +
+  return "In " + what + " scan matching wins: the best scan matcher (" + ss + ") is " + times_lower(vs, vd) +
          " than the best Doppler method (" + dd + ").";
 }
 

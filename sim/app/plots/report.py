@@ -267,7 +267,7 @@ def plot_trajectories(out, title, truth, runs, map_xy):
     fig, ax = plt.subplots(figsize=(8.5, float(np.clip(7.5 * aspect + 0.8, 4.0, 9.0))))
     if map_xy is not None and len(map_xy["x"]):
         inside = ((map_xy["x"] >= lo[0]) & (map_xy["x"] <= hi[0]) & (map_xy["y"] >= lo[1]) & (map_xy["y"] <= hi[1]))
-        ax.scatter(map_xy["x"][inside], map_xy["y"][inside], s=0.6, c="0.72", lw=0, rasterized=True,
+        ax.scatter(map_xy["x"][inside], map_xy["y"][inside], s=1.5, c="0.6", lw=0, rasterized=True,
                    label="map", zorder=1)
     for r in runs:
         ax.plot(r["p_est"][:, 0], r["p_est"][:, 1], color=r["color"], lw=1.3,
@@ -358,7 +358,7 @@ def plot_speed_doppler(out, title, scans):
     axes[2].set_ylabel("per scan")
     axes[2].set_ylim(bottom=0)
     axes[2].set_xlabel("time [s]")
-    axes[2].legend(loc="center right", ncol=3)
+    axes[2].legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=3, frameon=False, borderaxespad=0.1)
     return save(fig, out, "speed_doppler.png")
 
 
