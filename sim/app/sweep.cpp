@@ -371,7 +371,12 @@ std::size_t run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
     }
     return 0;
   }
-  // Local: every run whose folder is absent, in up to `jobs` child processes.
+  // Local: every run whose folder is absent, in up to `jobs` child processes. Temporary folders of
+  // runs that were killed are removed first.
+  for (const auto& e : fs::directory_iterator(opt.out / "runs")) {
+    const std::string n = e.path().filename().string();
+    if (!n.empty() && n[0] == '.' && n.find(".tmp-") != std::string::npos) fs::remove_all(e.path());
+  }
   std::vector<const SweepRun*> todo;
   for (const auto& r : plan.runs)
     if (!fs::exists(opt.out / "runs" / r.dir / "metrics.json")) todo.push_back(&r);

@@ -1,0 +1,136 @@
+// End-to-end: `raydar run` on the short scenarios — layout, schema, determinism, atomic output,
+// and the chain's consistency with ideal sensors.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sim/app/run.hpp"
+#include "sim/error.hpp"
+#include "sim/tum.hpp"
+
+namespace fs = std::filesystem;
+using namespace raydar;
+
+namespace {
+
+const fs::path kSrc = RAYDAR_SOURCE_DIR;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("raydar_e2e_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+RunRequest request(const std::string& scenario, const fs::path& out, std::vector<std::string> sets, bool plots = false) {
+  RunRequest r;
+  r.scenario_path = (kSrc / "scenarios" / scenario).string();
+  r.out = out;
+  r.overrides = std::move(sets);
+  r.plots = plots;
+  return r;
+}
+
+}  // namespace
+
+TEST(AppRun, MineShortWritesTheDesignLayoutAndSchemaForEveryMethod) {
+  const fs::path out = scratch("mine_short_all");
+  run_scenario(request("mine_short.yaml", out, {}, true));
+  for (const char* f : {"scenario.resolved.yaml", "truth.tum", "metrics.json", "summary.md", "report.html",
+                        "diagnostics/scans.csv", "diagnostics/map_xy.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_FALSE(fs::is_empty(out / "plots"));
+  const auto m = read_json(out / "metrics.json");
+  for (const char* k : {"scenario", "seed", "distance_m", "duration_s", "scans", "sim", "methods"}) EXPECT_TRUE(m.contains(k)) << k;
+  EXPECT_GT(m["distance_m"].get<double>(), 250.0);
+  EXPECT_GT(m["scans"].get<int>(), 100);
+  const double pts = m["sim"]["points_per_scan_median"].get<double>();
+  EXPECT_GT(pts, 5000.0);   // Hugin in a tunnel: ~10 000 points (the study)
+  EXPECT_LT(pts, 15000.0);
+  for (const char* id : {"imu_doppler", "ekf", "ekf_dampened", "ekf_lagcomp", "icp", "icp_4dof", "apdgicp",
+                         "apdgicp_imu_prior", "ndt"}) {
+    ASSERT_TRUE(m["methods"].contains(id)) << id;
+    const auto& mm = m["methods"][id];
+    for (const char* k : {"final_drift_pct", "ape_trans_m", "rpe_1m", "rpe_10m", "kitti", "nees", "runtime_ms_per_scan",
+                          "diverged"})
+      EXPECT_TRUE(mm.contains(k)) << id << "." << k;
+    EXPECT_TRUE(fs::exists(out / "estimates" / (std::string(id) + ".tum"))) << id;
+    EXPECT_EQ(read_tum((out / "estimates" / (std::string(id) + ".tum")).string()).size() + 0, std::size_t(m["scans"]) + 0)
+        << id << ": one estimate per scan";
+  }
+  // The study's headline on this seed: IMU+Doppler drifts under 1 %.
+  EXPECT_LT(m["methods"]["imu_doppler"]["final_drift_pct"].get<double>(), 1.0);
+  EXPECT_TRUE(m["methods"]["ekf"]["nees"].is_object());
+  EXPECT_TRUE(m["methods"]["imu_doppler"]["nees"].is_null());
+  // No temporary folders left beside OUT.
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".raydar_e2e_mine_short_all.tmp"), std::string::npos);
+}
+
+TEST(AppRun, IdealSensorsLeaveOnlyDiscretisationErrorInTheDopplerChain) {
+  // Ideal radar and IMU on the short mine: the Doppler chain is exact up to its discretisation.
+  // imu_doppler integrates each scan's velocity held constant over the 1/16 s interval: the error
+  // per interval is ½·|a|·Δt² (first order), summing to ≲ ½·a_rms·Δt·L/v over the route, ≪ 0.5 %;
+  // the EKFs propagate at 400 Hz and fuse exact velocities: within 0.05 %.
+  const fs::path out = scratch("mine_short_ideal");
+  run_scenario(request("mine_short.yaml", out,
+                       {"radar.preset=ideal", "imu.preset=ideal", "methods=[imu_doppler,ekf,ekf_lagcomp]"}));
+  const auto m = read_json(out / "metrics.json");
+  EXPECT_LT(m["methods"]["imu_doppler"]["final_drift_pct"].get<double>(), 0.5);
+  EXPECT_LT(m["methods"]["ekf"]["final_drift_pct"].get<double>(), 0.05);
+  EXPECT_LT(m["methods"]["ekf_lagcomp"]["final_drift_pct"].get<double>(), 0.05);
+}
+
+TEST(AppRun, SameSeedGivesIdenticalFiles) {
+  const fs::path a = scratch("det_a"), b = scratch("det_b");
+  const std::vector<std::string> sets = {"methods=[imu_doppler,icp]"};
+  run_scenario(request("carpark_short.yaml", a, sets));
+  run_scenario(request("carpark_short.yaml", b, sets));
+  for (const char* f : {"truth.tum", "estimates/imu_doppler.tum", "estimates/icp.tum", "diagnostics/scans.csv",
+                        "scenario.resolved.yaml"})
+    EXPECT_EQ(slurp(a / f), slurp(b / f)) << f;
+  auto ma = read_json(a / "metrics.json"), mb = read_json(b / "metrics.json");
+  for (auto* m : {&ma, &mb}) {
+    (*m).erase("sim");
+    for (auto& [k, v] : (*m)["methods"].items()) v.erase("runtime_ms_per_scan");
+  }
+  EXPECT_EQ(ma, mb);
+}
+
+TEST(AppRun, BadKeyFailsBeforeAnyOutputNamingKeyAndLine) {
+  const fs::path out = scratch("badkey");
+  try {
+    run_scenario(request("mine_short.yaml", out, {"radar.doppler_sigma_mpss=0.1"}));
+    FAIL() << "expected a UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("radar.doppler_sigma_mpss"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(AppRun, FailureAfterStartLeavesNoOutputFolder) {
+  // The report's plot step fails (no usable Python): everything before it was written to the
+  // temporary folder, which must vanish with the error.
+  const fs::path out = scratch("fail_late");
+  setenv("RAYDAR_PYTHON", "/bin/false", 1);
+  EXPECT_THROW(run_scenario(request("carpark_short.yaml", out, {"methods=[imu_doppler]"}, true)), DataError);
+  unsetenv("RAYDAR_PYTHON");
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".raydar_e2e_fail_late"), std::string::npos) << e.path();
+}

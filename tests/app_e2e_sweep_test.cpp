@@ -1,0 +1,167 @@
+// `raydar sweep`: a tiny sweep locally (aggregation, resume after a kill) and on a real
+// single-node Slurm (same results.csv), and bad sweep files rejected before any run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+extern char** environ;
+
+namespace {
+const fs::path kSrc = RAYDAR_SOURCE_DIR;
+const fs::path kRaydar = fs::path(RAYDAR_BINARY_DIR) / "raydar";
+const fs::path kSweep = kSrc / "tests" / "data" / "tiny_sweep.yaml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("raydar_sweep_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+int sh(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::vector<std::string>> csv(const fs::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+std::size_t finished_runs(const fs::path& out) {
+  std::size_t n = 0;
+  if (!fs::exists(out / "runs")) return 0;
+  for (const auto& e : fs::directory_iterator(out / "runs"))
+    if (fs::exists(e.path() / "metrics.json")) ++n;
+  return n;
+}
+
+std::string capture(const std::string& cmd) {
+  std::string out;
+  FILE* f = popen(cmd.c_str(), "r");
+  char buf[256];
+  while (f && fgets(buf, sizeof buf, f)) out += buf;
+  if (f) pclose(f);
+  return out;
+}
+}  // namespace
+
+TEST(AppSweep, TinySweepRunsLocallyAndAggregatesPerPointAndMethod) {
+  const fs::path out = scratch("local");
+  ASSERT_EQ(sh(kRaydar.string() + " sweep " + kSweep.string() + " -o " + out.string() + " --jobs 2"), 0);
+  const auto results = csv(out / "results.csv");
+  ASSERT_EQ(results.size(), 1u + 8u * 2u);  // header + 8 runs × 2 methods
+  EXPECT_EQ(results[0][2], "radar.doppler_sigma_mps");
+  EXPECT_EQ(results[0][3], "radar.latency_s");
+  EXPECT_EQ(results[0][6], "final_drift_pct");
+  // summary.csv: the mean over the two seeds of each (point, method) equals the results' mean.
+  std::map<std::pair<std::string, std::string>, std::vector<double>> drift;
+  for (std::size_t i = 1; i < results.size(); ++i) drift[{results[i][1], results[i][5]}].push_back(std::stod(results[i][6]));
+  const auto summary = csv(out / "summary.csv");
+  ASSERT_EQ(summary.size(), 1u + 4u * 2u);
+  EXPECT_EQ(summary[0][5], "final_drift_pct:mean");
+  for (std::size_t i = 1; i < summary.size(); ++i) {
+    const auto& v = drift.at({summary[i][0], summary[i][3]});
+    ASSERT_EQ(v.size(), 2u);
+    EXPECT_EQ(summary[i][4], "2");
+    EXPECT_NEAR(std::stod(summary[i][5]), 0.5 * (v[0] + v[1]), 1e-6 * (1 + std::abs(v[0])));
+    EXPECT_NEAR(std::stod(summary[i][6]), 0.5 * (v[0] + v[1]), 1e-6 * (1 + std::abs(v[0])));  // median of two
+  }
+  EXPECT_TRUE(fs::exists(out / "plots" / "final_drift_pct_vs_radar.doppler_sigma_mps.png"));
+  EXPECT_TRUE(fs::exists(out / "plots" / "heatmap_imu_doppler_final_drift_pct.png"));
+}
+
+TEST(AppSweep, KilledSweepResumesWithOnlyTheMissingRuns) {
+  const fs::path out = scratch("resume");
+  // Start the sweep in its own process group, kill the group once two runs have finished.
+  pid_t pid = 0;
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  std::vector<std::string> args = {kRaydar.string(), "sweep", kSweep.string(), "-o", out.string(), "--jobs", "1", "--no-plots"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ASSERT_EQ(posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (finished_runs(out) < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5))
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  kill(-pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::size_t done_before = finished_runs(out);
+  ASSERT_GE(done_before, 2u);
+  ASSERT_LT(done_before, 8u);
+  std::map<std::string, fs::file_time_type> stamps;
+  for (const auto& e : fs::directory_iterator(out / "runs"))
+    if (fs::exists(e.path() / "metrics.json")) stamps[e.path().filename()] = fs::last_write_time(e.path() / "metrics.json");
+  ASSERT_EQ(sh(kRaydar.string() + " sweep " + kSweep.string() + " -o " + out.string() + " --jobs 2 --no-plots"), 0);
+  EXPECT_EQ(finished_runs(out), 8u);
+  for (const auto& [dir, t] : stamps) EXPECT_EQ(fs::last_write_time(out / "runs" / dir / "metrics.json"), t) << dir << " was run again";
+  for (const auto& e : fs::directory_iterator(out / "runs"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "stale temporary " << e.path();
+  EXPECT_EQ(csv(out / "results.csv").size(), 17u);
+}
+
+TEST(AppSweep, SlurmJobArrayGivesTheSameResultsAsTheLocalRun) {
+  ASSERT_EQ(sh("bash " + (kSrc / ".ci" / "slurm-up").string()), 0) << "single-node Slurm did not start";
+  const fs::path local = scratch("slurm_ref"), out = scratch("slurm");
+  ASSERT_EQ(sh(kRaydar.string() + " sweep " + kSweep.string() + " -o " + local.string() + " --jobs 2 --no-plots"), 0);
+  ASSERT_EQ(sh(kRaydar.string() + " sweep " + kSweep.string() + " -o " + out.string() + " --slurm --submit --no-plots"), 0);
+  const std::string job = slurp(out / "slurm" / "job_id").substr(0, slurp(out / "slurm" / "job_id").find('\n'));
+  ASSERT_FALSE(job.empty());
+  EXPECT_NE(slurp(out / "sweep.sbatch").find("#SBATCH --array=0-7"), std::string::npos);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!capture("squeue -h -j " + job + " 2>/dev/null").empty() && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(10))
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_EQ(sh(kRaydar.string() + " sweep --collect " + out.string() + " --no-plots"), 0);
+  EXPECT_EQ(finished_runs(out), 8u);
+  EXPECT_EQ(slurp(out / "results.csv"), slurp(local / "results.csv"));
+  EXPECT_EQ(slurp(out / "summary.csv"), slurp(local / "summary.csv"));
+}
+
+TEST(AppSweep, BadSweepFilesFailBeforeAnyRunNamingTheKey) {
+  const fs::path dir = scratch("bad");
+  fs::create_directories(dir);
+  fs::copy_file(kSrc / "tests" / "data" / "tiny.yaml", dir / "tiny.yaml");
+  auto check = [&](const std::string& body, const std::string& expect) {
+    std::ofstream(dir / "s.yaml") << "name: bad\nbase: tiny.yaml\nseeds: 1\n" << body;
+    const std::string msg = capture(kRaydar.string() + " sweep " + (dir / "s.yaml").string() + " -o " + (dir / "out").string() + " 2>&1");
+    EXPECT_NE(msg.find(expect), std::string::npos) << msg;
+    EXPECT_FALSE(fs::exists(dir / "out")) << "a run started for: " << body;
+  };
+  check("axes:\n  - key: radar.doppler_sigma_mpss\n    values: [0.1]\n", "radar.doppler_sigma_mpss");
+  check("axes:\n  - key: radar.doppler_sigma_mps\n    values: []\n", "empty axis");
+  check("axes:\n  - key: radar.doppler_sigma_mps\n    values: [fast]\n", "expected a number");
+  check("axes: []\n", "at least one axis");
+  check("axes:\n  - key: radar.latency_s\n    values: [0.1]\nsamplez: 3\n", "unknown key 'samplez'");
+}
