@@ -65,3 +65,15 @@ find_path(RAYDAR_TF2_MSGS_INCLUDE tf2_msgs/TFMessage.h)
 raydar_require(RAYDAR_TF2_MSGS_INCLUDE "tf2_msgs headers" libtf2-msgs-dev)
 add_library(raydar_rosbag INTERFACE)
 target_link_libraries(raydar_rosbag INTERFACE ${ROSBAG_LIBS})
+# Debian's rosbag/bag.h includes <pluginlib/class_loader.hpp>, which (like class_loader, rcpputils,
+# rcutils and ament_index_cpp) sits one folder deeper, under /usr/include/<package>/.
+foreach(ph pluginlib:pluginlib/class_loader.hpp class_loader:class_loader/class_loader.hpp
+        rcpputils:rcpputils/shared_library.hpp rcutils:rcutils/types.h
+        ament_index_cpp:ament_index_cpp/get_package_prefix.hpp)
+  string(REPLACE ":" ";" ph ${ph})
+  list(GET ph 0 pkg)
+  list(GET ph 1 hdr)
+  find_path(RAYDAR_INC_${pkg} ${hdr} PATH_SUFFIXES ${pkg})
+  raydar_require(RAYDAR_INC_${pkg} "${hdr}" pluginlib-dev)
+  target_include_directories(raydar_rosbag SYSTEM INTERFACE ${RAYDAR_INC_${pkg}})
+endforeach()

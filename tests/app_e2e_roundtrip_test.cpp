@@ -20,7 +20,7 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-int cli(std::vector<std::string> args) {
+int raydar_cli(std::vector<std::string> args) {
   args.insert(args.begin(), "raydar");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -46,14 +46,14 @@ TEST(AppRoundTrip, BagReplayGivesTheInMemoryEstimates) {
   const fs::path mem = scratch("mem"), data = scratch("data"), replay_bag = scratch("bag"), replay_dir = scratch("dir");
   const std::string scenario = (kSrc / "scenarios" / "carpark_short.yaml").string();
   const std::string methods = "methods=[imu_doppler,ekf,icp]";
-  ASSERT_EQ(cli({"run", scenario, "-o", mem.string(), "--set", methods, "--no-plots", "-q"}), 0);
-  ASSERT_EQ(cli({"simulate", scenario, "-o", data.string(), "--set", methods, "-q"}), 0);
+  ASSERT_EQ(raydar_cli({"run", scenario, "-o", mem.string(), "--set", methods, "--no-plots", "-q"}), 0);
+  ASSERT_EQ(raydar_cli({"simulate", scenario, "-o", data.string(), "--set", methods, "-q"}), 0);
   ASSERT_TRUE(fs::exists(data / "dataset.bag"));
   ASSERT_TRUE(fs::exists(data / "truth.tum"));
-  ASSERT_EQ(cli({"odometry", (data / "dataset.bag").string(), "-o", replay_bag.string(), "--methods",
+  ASSERT_EQ(raydar_cli({"odometry", (data / "dataset.bag").string(), "-o", replay_bag.string(), "--methods",
                  "imu_doppler,ekf,icp", "--no-plots"}),
             0);
-  ASSERT_EQ(cli({"odometry", data.string(), "-o", replay_dir.string(), "--methods", "imu_doppler,ekf,icp", "--no-plots"}), 0);
+  ASSERT_EQ(raydar_cli({"odometry", data.string(), "-o", replay_dir.string(), "--methods", "imu_doppler,ekf,icp", "--no-plots"}), 0);
   // Stamps survive the bag's nanosecond clock; the float32 point fields are bit-identical, so the
   // estimates agree to round-off of the time conversion.
   for (const char* id : {"imu_doppler", "ekf", "icp"}) {

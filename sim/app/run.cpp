@@ -242,7 +242,15 @@ void run_scenario(const RunRequest& req) {
       stream.push_back(e.kind == 0 ? StreamEvent{&imu_pending[e.index], nullptr} : StreamEvent{nullptr, &scan_pending[e.index]});
     suite.feed(stream);
 
+    // The dataset gets the events and the truth states interleaved in time (its bag is written in
+    // record order).
+    auto add_truth_until = [&](double t_limit) {
+      if (!dataset) return;
+      for (; truth.t_begin() + double(next_truth) * truth_dt <= std::min(t_limit, truth.t_end()) + 1e-9; ++next_truth)
+        dataset->add_truth(truth.state(std::min(truth.t_end(), truth.t_begin() + double(next_truth) * truth_dt)));
+    };
     for (const Event& e : events) {
+      add_truth_until(e.arrival);
       if (e.kind == 0) {
         if (dataset) dataset->add_imu(imu_pending[e.index]);
       } else {
@@ -252,10 +260,7 @@ void run_scenario(const RunRequest& req) {
         points_per_scan.push_back(s.points.size());
       }
     }
-    if (dataset) {
-      for (; truth.t_begin() + double(next_truth) * truth_dt <= T_end + 1e-9; ++next_truth)
-        dataset->add_truth(truth.state(std::min(truth.t_end(), truth.t_begin() + double(next_truth) * truth_dt)));
-    }
+    add_truth_until(last ? truth.t_end() : T_end);
     // Drop what was released.
     auto keep_imu = std::remove_if(imu_pending.begin(), imu_pending.end(), [&](const ImuSample& s) { return s.arrival < horizon; });
     imu_pending.erase(keep_imu, imu_pending.end());
