@@ -52,8 +52,11 @@ void OdometrySuite::feed(const std::vector<StreamEvent>& events) {
 void OdometrySuite::write_estimates(const std::filesystem::path& dir) const {
   std::filesystem::create_directories(dir);
   for (const auto& m : runs_) {
+    // TUM needs increasing stamps: a filter that fuses several late scans at one IMU time claims
+    // one pose for them, kept once (the same rule evaluate_one() applies).
     PoseTrajectory est;
-    for (const auto& e : m.estimates) est.push_back({e.t, e.p_W, e.q_W_B});
+    for (const auto& e : m.estimates)
+      if (est.empty() || e.t > est.back().t) est.push_back({e.t, e.p_W, e.q_W_B});
     write_tum((dir / (m.id + ".tum")).string(), est);
   }
 }
