@@ -377,9 +377,9 @@ std::size_t run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
     const std::string n = e.path().filename().string();
     if (!n.empty() && n[0] == '.' && n.find(".tmp-") != std::string::npos) fs::remove_all(e.path());
   }
-  std::vector<const SweepRun*> todo;
+  std::vector<const SweepRun*> pending_runs;
   for (const auto& r : plan.runs)
-    if (!fs::exists(opt.out / "runs" / r.dir / "metrics.json")) todo.push_back(&r);
+    if (!fs::exists(opt.out / "runs" / r.dir / "metrics.json")) pending_runs.push_back(&r);
   std::map<pid_t, const SweepRun*> running;
   std::size_t next = 0, failed = 0;
   auto finish_one = [&]() {
@@ -401,9 +401,9 @@ std::size_t run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
     }
     running.erase(it);
   };
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && int(running.size()) < std::max(1, opt.jobs)) {
-      const SweepRun& r = *todo[next++];
+  while (next < pending_runs.size() || !running.empty()) {
+    while (next < pending_runs.size() && int(running.size()) < std::max(1, opt.jobs)) {
+      const SweepRun& r = *pending_runs[next++];
       const pid_t pid = spawn(run_argv(exe, opt.out, r, opt.plots), opt.out / "runs" / (r.dir + ".log"));
       running[pid] = &r;
     }
