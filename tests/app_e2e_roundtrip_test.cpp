@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "app_e2e_support.hpp"
 #include "sim/app/run.hpp"
 #include "sim/app/verbs.hpp"
 #include "sim/so3.hpp"
@@ -12,13 +13,9 @@ namespace fs = std::filesystem;
 using namespace raydar;
 
 namespace {
-const fs::path kSrc = RAYDAR_SOURCE_DIR;
+using e2e::kSrc;
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("raydar_rt_" + name);
-  fs::remove_all(p);
-  return p;
-}
+fs::path scratch(const std::string& name) { return e2e::scratch("rt_" + name); }
 
 int raydar_cli(std::vector<std::string> args) {
   args.insert(args.begin(), "raydar");

@@ -2,12 +2,9 @@
 // and the chain's consistency with ideal sensors.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "app_e2e_support.hpp"
 #include "sim/app/run.hpp"
 #include "sim/error.hpp"
 #include "sim/tum.hpp"
@@ -15,38 +12,7 @@
 namespace fs = std::filesystem;
 using namespace raydar;
 
-namespace {
-
-const fs::path kSrc = RAYDAR_SOURCE_DIR;
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("raydar_e2e_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-RunRequest request(const std::string& scenario, const fs::path& out, std::vector<std::string> sets, bool plots = false) {
-  RunRequest r;
-  r.scenario_path = (kSrc / "scenarios" / scenario).string();
-  r.out = out;
-  r.overrides = std::move(sets);
-  r.plots = plots;
-  return r;
-}
-
-}  // namespace
+using namespace raydar::e2e;
 
 TEST(AppRun, MineShortWritesTheDesignLayoutAndSchemaForEveryMethod) {
   const fs::path out = scratch("mine_short_all");
@@ -77,6 +43,13 @@ TEST(AppRun, MineShortWritesTheDesignLayoutAndSchemaForEveryMethod) {
   }
   // The study's headline on this seed: IMU+Doppler drifts under 1 %.
   EXPECT_LT(m["methods"]["imu_doppler"]["final_drift_pct"].get<double>(), 1.0);
+  // The study's findings that this run reproduces (docs/RESULTS.md): scan-to-scan APDGICP and NDT
+  // are worse than scan-to-submap ICP, and at the Hugin's 0.1 s latency the arrival-time EKF pays
+  // for it while ekf_lagcomp removes most of it (APE at most half).
+  for (const char* id : {"apdgicp", "ndt"})
+    EXPECT_GT(metric(m, id, "final_drift_pct"), metric(m, "icp", "final_drift_pct")) << id;
+  EXPECT_LT(2.0 * m["methods"]["ekf_lagcomp"]["ape_trans_m"]["rmse"].get<double>(),
+            m["methods"]["ekf"]["ape_trans_m"]["rmse"].get<double>());
   EXPECT_TRUE(m["methods"]["ekf"]["nees"].is_object());
   EXPECT_TRUE(m["methods"]["imu_doppler"]["nees"].is_null());
   // No temporary folders left beside OUT.

@@ -14,32 +14,25 @@
 #include <sstream>
 #include <thread>
 
+#include "app_e2e_support.hpp"
+
 namespace fs = std::filesystem;
 
 extern char** environ;
 
 namespace {
-const fs::path kSrc = RAYDAR_SOURCE_DIR;
+using raydar::e2e::kSrc;
 const fs::path kRaydar = fs::path(RAYDAR_BINARY_DIR) / "raydar";
 const fs::path kSweep = kSrc / "tests" / "data" / "tiny_sweep.yaml";
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("raydar_sweep_" + name);
-  fs::remove_all(p);
-  return p;
-}
+fs::path scratch(const std::string& name) { return raydar::e2e::scratch("sweep_" + name); }
+using raydar::e2e::slurp;
 
 int sh(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<std::vector<std::string>> csv(const fs::path& p) {
   std::vector<std::vector<std::string>> rows;

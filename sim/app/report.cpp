@@ -1,9 +1,7 @@
 #include "sim/app/report.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "sim/app/process.hpp"
+
 
 #include <algorithm>
 #include <array>
@@ -19,7 +17,6 @@
 
 #include "sim/error.hpp"
 
-extern char** environ;
 
 namespace raydar::report {
 namespace fs = std::filesystem;
@@ -249,31 +246,8 @@ const char* caption_of(const std::string& file) {
 
 // --- processes ----------------------------------------------------------------------------------
 
-// Runs argv[0] (PATH lookup) and waits. quiet → stdout/stderr to /dev/null. Returns the exit code,
-// or -1 when it could not be started.
-int run_process(const std::vector<std::string>& argv, bool quiet) {
-  std::vector<char*> cargv;
-  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-  cargv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  if (quiet) {
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  }
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, cargv[0], &actions, nullptr, cargv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
 bool has_matplotlib(const std::string& python) {
-  return run_process({python, "-c", "import matplotlib, numpy"}, true) == 0;
+  return process::run({python, "-c", "import matplotlib, numpy"}, process::Output::discard()) == 0;
 }
 
 }  // namespace
@@ -564,7 +538,7 @@ void run_plots(const fs::path& out) {
                     " the output folder of a finished run?)");
   const fs::path script = plot_script_path();
   const std::string python = find_python();
-  const int rc = run_process({python, script.string(), out.string()}, false);
+  const int rc = process::run({python, script.string(), out.string()});
   if (rc != 0)
     throw DataError("plot script " + script.string() + " failed (exit code " + std::to_string(rc) +
                     "); its message is above");

@@ -1,9 +1,8 @@
 #include "sim/app/sweep.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
+#include "sim/app/process.hpp"
+
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +21,6 @@
 #include "sim/error.hpp"
 #include "sim/rng.hpp"
 
-extern char** environ;
 
 namespace fs = std::filesystem;
 
@@ -75,23 +73,6 @@ void write_atomic(const fs::path& p, const std::string& text) {
     if (!out) throw DataError(tmp.string() + ": write failed");
   }
   fs::rename(tmp, p);
-}
-
-// Runs `argv` as a child process with stdout and stderr going to `log`; returns its pid.
-pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  posix_spawn_file_actions_addclose(&fa, 0);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0].c_str(), &fa, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw DataError("cannot start " + argv[0] + ": " + std::strerror(rc));
-  return pid;
 }
 
 std::string tail_of(const fs::path& p, std::size_t max_chars = 4000) {
@@ -192,11 +173,7 @@ void run_sweep_plots(const fs::path& out) {
   if (!fs::exists(script)) throw DataError(script.string() + ": sweep plot script not found");
   const std::string python = report::find_python();
   const fs::path log = out / "plots.log";
-  const pid_t pid = spawn({python, script.string(), out.string()}, log);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) break;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (process::wait(process::spawn({python, script.string(), out.string()}, process::Output::log(log))) != 0)
     throw DataError("sweep plot script failed: " + tail_of(log));
   fs::remove(log);
 }
@@ -391,12 +368,13 @@ std::size_t run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
     const SweepRun& r = *it->second;
     const fs::path log = opt.out / "runs" / (r.dir + ".log");
     const fs::path failed_file = opt.out / "runs" / (r.dir + ".failed");
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    const int code = process::exit_code(status);
+    if (code == 0) {
       fs::remove(failed_file);
       fs::remove(log);
     } else {
       ++failed;
-      write_atomic(failed_file, "exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + "\n" +
+      write_atomic(failed_file, "exit status " + std::to_string(code) + "\n" +
                                     tail_of(log));
     }
     running.erase(it);
@@ -404,7 +382,7 @@ std::size_t run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
   while (next < pending_runs.size() || !running.empty()) {
     while (next < pending_runs.size() && int(running.size()) < std::max(1, opt.jobs)) {
       const SweepRun& r = *pending_runs[next++];
-      const pid_t pid = spawn(run_argv(exe, opt.out, r, opt.plots), opt.out / "runs" / (r.dir + ".log"));
+      const pid_t pid = process::spawn(run_argv(exe, opt.out, r, opt.plots), process::Output::log(opt.out / "runs" / (r.dir + ".log")));
       running[pid] = &r;
     }
     if (!running.empty()) finish_one();

@@ -3,8 +3,6 @@
 //   truth_full.csv  t, position, quaternion, velocity (W), body rate (B), acceleration (W) at 100 Hz
 //   drive.json      distance, duration, speeds, route following, truth-fit check, mounts
 //   plots/drive.png speed and vertical acceleration over time (sim/app/plots/plot_drive.py)
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <cerrno>
 #include <chrono>
@@ -14,6 +12,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "sim/app/process.hpp"
 #include "sim/app/report.hpp"
 #include "sim/app/verbs.hpp"
 #include "sim/config.hpp"
@@ -22,7 +21,6 @@
 #include "sim/tum.hpp"
 #include "worlds/world_config.hpp"
 
-extern char** environ;
 
 namespace raydar::cli {
 namespace {
@@ -60,23 +58,13 @@ nlohmann::json mount_json(const Iso3& T) {
           {"q_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
 }
 
-// Runs the drive plot script; its own message goes to stderr.
+// Runs the drive plot script (installed beside report.py); its own message goes to stderr.
 void run_plot(const fs::path& out) {
-  const fs::path script = fs::path(__FILE__).parent_path() / "plots" / "plot_drive.py";
+  const fs::path script = report::plot_script_path().parent_path() / "plot_drive.py";
   if (!fs::exists(script)) throw DataError("plot script " + script.string() + " not found (use --no-plot to skip)");
   const std::string python = report::find_python();
   const std::string csv = (out / "truth_full.csv").string(), png = (out / "plots" / "drive.png").string();
-  std::vector<std::string> argv{python, script.string(), csv, png};
-  std::vector<char*> cargv;
-  for (auto& a : argv) cargv.push_back(a.data());
-  cargv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, cargv[0], nullptr, nullptr, cargv.data(), environ) != 0)
-    throw DataError("cannot start " + python + " for the drive plot");
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw DataError("lost the drive plot process");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (process::wait(process::spawn({python, script.string(), csv, png})) != 0)
     throw DataError("plot script " + script.string() + " failed; its message is above (use --no-plot to skip)");
 }
 
