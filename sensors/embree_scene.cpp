@@ -24,9 +24,12 @@ std::string& pending_error() {
 }  // namespace
 
 std::string EmbreeScene::device_config(const std::string& isa) {
-  // threads=1: BVH builds on one thread (same ISA → same BVH for any thread count, but one thread
-  // leaves the other core to the pipeline); no affinity pinning on a shared machine.
-  return "isa=" + isa + ",max_isa=" + isa + ",threads=1,set_affinity=0,start_threads=0,ignore_config_files=1,verbose=0";
+  // No `threads=` key: Embree's TBB task scheduler turns `threads=N` into a process-wide
+  // tbb::global_control(max_allowed_parallelism, N), which with N = 1 serialised the whole pipeline
+  // (scans and methods alike). BVH builds are bit-identical for any thread count at one ISA
+  // (sim_peers §3.4), so Embree shares TBB's default arena with us. No affinity pinning on a
+  // shared machine.
+  return "isa=" + isa + ",max_isa=" + isa + ",set_affinity=0,start_threads=0,ignore_config_files=1,verbose=0";
 }
 
 EmbreeScene::EmbreeScene(const World& world, const std::string& isa) : config_(device_config(isa)) {
