@@ -151,6 +151,34 @@ TEST(BulletDrive, StandstillAtStartHasZeroVelocityAndPlusGSpecificForceInTheBody
   }
 }
 
+TEST(BulletDrive, StandstillOnASlopeIsStillAndTheBodyTurnsNot) {
+  // The full mine starts on a 1:10 decline. Bullet's tyres have no static friction, so a braked
+  // body there used to creep (1.4 mm/s) and turn (−0.039 °/s) through the whole 15 s hold, and the
+  // EKFs' static initialisation took that turn for gyro bias. The held start is exactly still.
+  constexpr double kGrade = 0.1;
+  const auto slope = [](double x, double) { return -kGrade * x; };
+  World w;
+  w.kind = "box";
+  w.mesh = test::grid_floor(-10, 60, -6, 6, 1.0, slope);
+  w.materials.push_back(Material{});
+  w.route = test::filleted_route({{0, 0}, {50, 0}}, 5.0, 3.0, 5.0, slope, 0.5);
+  for (const char* preset : {"pickup", "wheel_loader", "trolley"}) {
+    const DriveResult r = drive(w, vehicle_preset(preset), 1);
+    EXPECT_EQ(r.stats.start_standstill_max_speed_mps, 0.0) << preset;
+    const TrajectoryState s0 = r.truth.state(0.0);
+    for (double t = 0.0; t < 4.9; t += 0.01) {
+      const TrajectoryState st = r.truth.state(t);
+      EXPECT_LT(st.v_W.norm(), 1e-9) << preset << " t=" << t;
+      EXPECT_LT(st.omega_B.norm(), 1e-9) << preset << " t=" << t;
+      EXPECT_LT((st.p_W - s0.p_W).norm(), 1e-9) << preset << " t=" << t;
+    }
+    // Pitched down the slope by its grade, and moving off afterwards.
+    const Vec3 x_B = s0.q_W_B * Vec3::UnitX();
+    EXPECT_NEAR(x_B.z(), -kGrade / std::sqrt(1.0 + kGrade * kGrade), 0.02) << preset;
+    EXPECT_GT(r.truth.state(8.0).v_W.norm(), 0.3) << preset;
+  }
+}
+
 TEST(BulletDrive, SameSeedGivesBitIdenticalTruth) {
   const BumpWorld bump{0.05};
   const World w = bump.world();

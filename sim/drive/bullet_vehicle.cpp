@@ -204,8 +204,22 @@ void BulletVehicle::step(const VehicleControls& c) {
     // Bullet's brake is the largest rolling-friction impulse per step, N·s.
     m.vehicle->setBrake(brake / 4.0 * dt_, w);
   }
+  held_ = false;
   const int sub = m.world.stepSimulation(dt_, 1, dt_);
   if (sub != 1) throw std::logic_error("Bullet did not take exactly one internal step");
+  ++steps_;
+}
+
+void BulletVehicle::hold() {
+  btRigidBody& b = *impl_->chassis;
+  // At rest on its wheels Bullet's chassis velocity reads −g·dt: the suspension impulse that
+  // cancels the step's gravity increment is already in it (see state()). Holding that value makes
+  // the next step() start from Bullet's own equilibrium, not from a g·dt jolt.
+  const Vec3 v_rest = -gravity_W() * dt_;
+  b.setLinearVelocity(btVector3(v_rest.x(), v_rest.y(), v_rest.z()));
+  b.setAngularVelocity(btVector3(0, 0, 0));
+  b.clearForces();
+  held_ = true;
   ++steps_;
 }
 
@@ -223,6 +237,7 @@ BodyState BulletVehicle::state() const {
   // the velocity read now already holds the next step's wheel impulses but not its gravity
   // increment. Adding g·dt gives the velocity that carries the body from t_k to t_k+1 exactly
   // (p[k+1] = p[k] + v_W·dt while the chassis box touches nothing).
+  if (held_) return s;  // brake-held: v_W = ω_W = 0 exactly
   s.v_W = eig(b.getLinearVelocity()) + gravity_W() * dt_;
   s.omega_W = eig(b.getAngularVelocity());
   return s;

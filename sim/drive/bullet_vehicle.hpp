@@ -32,6 +32,13 @@ class BulletVehicle {
   BulletVehicle& operator=(const BulletVehicle&) = delete;
 
   void step(const VehicleControls& controls);
+  // One step of a brake-held standstill: the locked wheels' static friction holds the chassis
+  // where it is, so the pose stays and the velocities are exactly zero (Bullet's tyre model has no
+  // static friction: a braked body on a slope otherwise creeps at mm/s and turns at ~0.04 °/s,
+  // which a filter's static initialisation would read as gyro bias). The next step() resumes the
+  // physics from rest.
+  void hold();
+  bool held() const { return held_; }
   // Exact state after the last step; t counts steps since the last reset_clock().
   BodyState state() const;
   void reset_clock() { steps_ = 0; }
@@ -55,6 +62,7 @@ class BulletVehicle {
   std::unique_ptr<Impl> impl_;
   double dt_ = 1.0 / 400.0;
   std::uint64_t steps_ = 0;
+  bool held_ = false;
 };
 
 }  // namespace raydar

@@ -18,7 +18,6 @@ namespace {
 // stretch of undamped physics so the recorded run starts from Bullet's own equilibrium.
 constexpr double kSettleDampedS = 4.0;
 constexpr double kSettleFreeS = 16.0;  // > 8 decay times of the loader's lightly damped pitch mode
-
 void check_turn_radius(const RoutePath& path, const VehicleConfig& cfg) {
   const double r_min = cfg.min_turn_radius_m();
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -58,11 +57,18 @@ BodyStates drive_bullet(const World& world, const RoutePath& path, const SpeedPr
 
   BodyStates out;
   out.reserve(static_cast<std::size_t>((profile.moving_time_s() * 1.2 + holds) / dt) + 16);
+  // The settled vehicle starts brake-held: the creep left after settling is Bullet's (no static
+  // tyre friction), not the truck's, and the filters' static initialisation relies on a still start.
+  car.hold();
+  car.reset_clock();
   BodyState st = car.state();
   VehicleControls c = driver.update(st, dt);
   out.push_back(st);
   while (!driver.done()) {
-    car.step(c);
+    // Only the start is held exactly: entering a hold from a rolling stop would put a velocity
+    // step into the truth; at stops and the end Bullet's brakes hold the vehicle (to ~mm/s).
+    if (driver.phase() == Driver::Phase::StartHold) car.hold();
+    else car.step(c);
     st = car.state();
     st.body_contacts = car.body_contacts();
     c = driver.update(st, dt);
