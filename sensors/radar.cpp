@@ -122,6 +122,10 @@ struct RadarModel::Impl {
                     Scratch& s) const;
   void cast_bounces(const std::vector<RadarPose>& poses, const std::vector<std::vector<ActorPose>>& actor_poses,
                     Scratch& s) const;
+  // The ray stage of a scan (steps 1–3): radar and actor poses at the chirp times, primary rays and
+  // second-bounce rays into s.hits and s.bounces.
+  void trace(const Trajectory& traj, std::uint32_t seq, double t_meas, std::vector<RadarPose>& poses,
+             std::vector<std::vector<ActorPose>>& actor_poses, Scratch& s) const;
   std::uint16_t material_of(const Hit& h) const {
     return h.object == 0 ? static_material[h.prim] : actors[static_cast<std::size_t>(h.object - 1)].material[h.prim];
   }
@@ -360,31 +364,23 @@ void RadarModel::Impl::cast_bounces(const std::vector<RadarPose>& poses,
   }
 }
 
-RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, double t_meas, Rng& rng,
-                                    RadarScanStats* stats_out) const {
-  const Impl& m = *impl_;
-  const RadarConfig& cfg = m.cfg;
-  ScopedFlushDenormals ftz;
-  Scratch& s = scratch();
-  RadarRngStreams streams(rng);
-  RadarScanStats stats;
-
+void RadarModel::Impl::trace(const Trajectory& traj, std::uint32_t seq, double t_meas, std::vector<RadarPose>& poses,
+                             std::vector<std::vector<ActorPose>>& actor_poses, Scratch& s) const {
   // --- 1. Poses at the chirp times (one time unless intra-frame motion is on) -------------------
   if (!traj.contains(t_meas))
     throw TrajectoryRangeError("radar scan " + std::to_string(seq) + " at t = " + std::to_string(t_meas) +
                                " s is outside the truth trajectory [" + std::to_string(traj.t_begin()) + ", " +
                                std::to_string(traj.t_end()) + "]");
-  const int n_chirps = cfg.intra_frame_motion ? m.n_sub : 1;
-  std::vector<RadarPose> poses(static_cast<std::size_t>(n_chirps));
-  std::vector<std::vector<ActorPose>> actor_poses(static_cast<std::size_t>(n_chirps),
-                                                  std::vector<ActorPose>(m.actors.size()));
+  const int n_chirps = cfg.intra_frame_motion ? n_sub : 1;
+  poses.assign(static_cast<std::size_t>(n_chirps), RadarPose{});
+  actor_poses.assign(static_cast<std::size_t>(n_chirps), std::vector<ActorPose>(actors.size()));
   for (int k = 0; k < n_chirps; ++k) {
     double t = t_meas;
     if (cfg.intra_frame_motion) t += ((k + 0.5) / n_chirps - 0.5) * cfg.frame_duration_s;
     t = std::clamp(t, traj.t_begin(), traj.t_end());
-    poses[static_cast<std::size_t>(k)] = m.radar_pose(traj, t);
-    for (std::size_t a = 0; a < m.actors.size(); ++a) {
-      const Trajectory& at = m.actors[a].trajectory;
+    poses[static_cast<std::size_t>(k)] = radar_pose(traj, t);
+    for (std::size_t a = 0; a < actors.size(); ++a) {
+      const Trajectory& at = actors[a].trajectory;
       ActorPose& ap = actor_poses[static_cast<std::size_t>(k)][a];
       ap.present = at.contains(t);
       if (!ap.present) continue;
@@ -396,10 +392,33 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
   }
 
   // --- 2. Primary rays and 3. second-bounce rays ---------------------------------------------------
-  m.cast_primary(poses, actor_poses, s);
-  stats.rays = s.hits.size();
-  if (cfg.ghosts) m.cast_bounces(poses, actor_poses, s);
+  cast_primary(poses, actor_poses, s);
+  if (cfg.ghosts) cast_bounces(poses, actor_poses, s);
   else s.bounces.clear();
+}
+
+std::size_t RadarModel::trace_rays(const Trajectory& truth_T_W_B, double t_meas) const {
+  ScopedFlushDenormals ftz;
+  Scratch& s = scratch();
+  std::vector<RadarPose> poses;
+  std::vector<std::vector<ActorPose>> actor_poses;
+  impl_->trace(truth_T_W_B, 0, t_meas, poses, actor_poses, s);
+  return s.hits.size() + s.bounces.size();
+}
+
+RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, double t_meas, Rng& rng,
+                                    RadarScanStats* stats_out) const {
+  const Impl& m = *impl_;
+  const RadarConfig& cfg = m.cfg;
+  ScopedFlushDenormals ftz;
+  Scratch& s = scratch();
+  RadarRngStreams streams(rng);
+  RadarScanStats stats;
+
+  std::vector<RadarPose> poses;
+  std::vector<std::vector<ActorPose>> actor_poses;
+  m.trace(traj, seq, t_meas, poses, actor_poses, s);
+  stats.rays = s.hits.size();
   stats.bounce_rays = s.bounces.size();
 
   // --- 4. Power into (range bin) accumulators per angular cell, detection --------------------------

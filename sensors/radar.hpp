@@ -52,6 +52,11 @@ class RadarModel {
   RadarScan simulate_scan(const Trajectory& truth_T_W_B, std::uint32_t seq, double t_meas, Rng& rng,
                           RadarScanStats* stats = nullptr) const;
 
+  // The ray stage of simulate_scan alone (poses at the chirp times, primary and second-bounce rays
+  // with their hit records; no power, detection or noise), for benchmarks that compare the model's
+  // ray cost with raw Embree. Returns the number of rays cast. Thread-safe like simulate_scan.
+  std::size_t trace_rays(const Trajectory& truth_T_W_B, double t_meas) const;
+
   double rate_hz() const;
   const RadarConfig& config() const;
   const Iso3& T_B_R() const;

@@ -110,12 +110,14 @@ void BM_RawEmbree_HuginRays(benchmark::State& state) {
 }
 BENCHMARK(BM_RawEmbree_HuginRays)->Unit(benchmark::kMillisecond);
 
-// Both on the same poses in one loop; the ratio is the model's total cost per scan over the raw
-// ray cost of its primary rays (target ≤ 2).
+// All three on the same poses in one loop: raw Embree on the scan's primary rays, the model's ray
+// stage alone (RadarModel::trace_rays: the same primary rays plus ghost bounces, with the hit
+// records) and the whole scan. ray_stage_over_raw is the model's ray cost against raw Embree
+// (DESIGN.md: within 2×); scan_over_raw adds power, detection, refinement and noise on top.
 void BM_RadarScan_OverRawEmbree(benchmark::State& state) {
   MineBench& b = bench();
   using clock = std::chrono::steady_clock;
-  double scan_s = 0.0, raw_s = 0.0;
+  double scan_s = 0.0, raw_s = 0.0, ray_s = 0.0;
   std::size_t k = 0;
   for (auto _ : state) {
     std::vector<RTCRayHit8> p = b.packets(b.t_of(k));
@@ -126,15 +128,20 @@ void BM_RadarScan_OverRawEmbree(benchmark::State& state) {
       b.cast_raw(p, kAllValid);
     }
     const auto t1 = clock::now();
-    const RadarScan scan = b.radar->simulate_scan(b.traj, static_cast<std::uint32_t>(k), b.t_of(k), rng);
+    benchmark::DoNotOptimize(b.radar->trace_rays(b.traj, b.t_of(k)));
     const auto t2 = clock::now();
+    const RadarScan scan = b.radar->simulate_scan(b.traj, static_cast<std::uint32_t>(k), b.t_of(k), rng);
+    const auto t3 = clock::now();
     benchmark::DoNotOptimize(scan.points.data());
     raw_s += std::chrono::duration<double>(t1 - t0).count();
-    scan_s += std::chrono::duration<double>(t2 - t1).count();
+    ray_s += std::chrono::duration<double>(t2 - t1).count();
+    scan_s += std::chrono::duration<double>(t3 - t2).count();
     ++k;
   }
   state.counters["scan_ms"] = 1e3 * scan_s / k;
+  state.counters["ray_stage_ms"] = 1e3 * ray_s / k;
   state.counters["raw_embree_ms"] = 1e3 * raw_s / k;
+  state.counters["ray_stage_over_raw"] = ray_s / raw_s;
   state.counters["scan_over_raw"] = scan_s / raw_s;
 }
 BENCHMARK(BM_RadarScan_OverRawEmbree)->Unit(benchmark::kMillisecond);
