@@ -12,7 +12,6 @@ using namespace raydar;
 using namespace raydar::e2e;
 
 namespace {
-const std::vector<std::string> kScanMatchers = {"icp", "icp_4dof", "apdgicp", "apdgicp_imu_prior", "ndt"};
 const std::vector<std::string> kAllMethods = {"imu_doppler", "ekf", "ekf_dampened", "ekf_lagcomp", "icp",
                                               "icp_4dof", "apdgicp", "apdgicp_imu_prior", "ndt"};
 }  // namespace
@@ -44,12 +43,13 @@ TEST(StudyCarpark, ScanToSubmapIcpBeatsImuDopplerInRpeRotationWithTheEagle) {
   for (const auto& id : kAllMethods) EXPECT_FALSE(m["methods"][id]["diverged"].get<bool>()) << id;
 }
 
-TEST(StudyCarpark, IdealEagleScansGiveEveryMethodButApdgicpUnderTwoPercentDrift) {
+TEST(StudyCarpark, IdealEagleScansGiveEveryMethodButApdgicpImuPriorUnderTwoPercentDrift) {
   // The Eagle's geometry with every radar error switched off (the IMU stays the VN-100): each
   // method's drift is then its own, not the sensor's. The issue asks for < 2 % from every method;
-  // `apdgicp` and `apdgicp_imu_prior` end at 2.4-2.6 % here, almost all of it roll/pitch error
-  // that builds up over the ~340 keyframe changes while yaw stays within 0.5 deg (docs/RESULTS.md,
-  // open in the scan-matching issue). They are held to completing without divergence, not to 2 %.
+  // `apdgicp_imu_prior` ends at 2.4 % here (and `apdgicp` at 1.5 %), almost all of it roll/pitch
+  // error that builds up over the ~340 keyframe changes while yaw stays within 0.5 deg
+  // (docs/RESULTS.md; open in the scan-matching issue). It is held to finishing without
+  // divergence, not to 2 %.
   const fs::path out = scratch("study_carpark_ideal");
   std::vector<std::string> sets;
   for (const char* k : {"range_noise", "angle_noise", "doppler_noise", "snr_noise", "clutter", "ghosts", "sidelobes"})
@@ -60,6 +60,6 @@ TEST(StudyCarpark, IdealEagleScansGiveEveryMethodButApdgicpUnderTwoPercentDrift)
   const auto m = read_json(out / "metrics.json");
   for (const auto& id : kAllMethods) {
     EXPECT_FALSE(m["methods"][id]["diverged"].get<bool>()) << id;
-    if (id != "apdgicp" && id != "apdgicp_imu_prior") EXPECT_LT(metric(m, id, "final_drift_pct"), 2.0) << id;
+    if (id != "apdgicp_imu_prior") EXPECT_LT(metric(m, id, "final_drift_pct"), 2.0) << id;
   }
 }
