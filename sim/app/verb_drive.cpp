@@ -4,7 +4,6 @@
 //   drive.json      distance, duration, speeds, route following, truth-fit check, mounts
 //   plots/drive.png speed and vertical acceleration over time (sim/app/plots/plot_drive.py)
 
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>

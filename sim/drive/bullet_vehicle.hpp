@@ -38,7 +38,6 @@ class BulletVehicle {
   // which a filter's static initialisation would read as gyro bias). The next step() resumes the
   // physics from rest.
   void hold();
-  bool held() const { return held_; }
   // Exact state after the last step; t counts steps since the last reset_clock().
   BodyState state() const;
   void reset_clock() { steps_ = 0; }
