@@ -18,8 +18,10 @@ constexpr std::uint16_t kNoMaterial = 0xFFFF;
 
 struct MaterialProps {
   double sigma0 = 0.1;        // linear σ⁰ at normal incidence
-  double exponent = 2.0;      // σ⁰(θ) = σ⁰·cos^n θ
+  float exponent = 2.0f;      // σ⁰(θ) = σ⁰·cos^n θ
   double specular = 0.0;      // specular share of the reflected energy
+  // cos^n θ in float: the law is a model to a few per cent, and powf costs a third of pow.
+  double falloff(double cos_inc) const { return std::pow(static_cast<float>(cos_inc), exponent); }
 };
 
 // Radar (and its origin's velocity) at one chirp time.
@@ -191,7 +193,8 @@ RadarModel::RadarModel(RadarConfig cfg, const World& world, Iso3 T_B_R) : impl_(
   m.cfg = std::move(cfg);
   m.T_B_R = T_B_R;
   for (const Material& mat : world.materials)
-    m.materials.push_back({std::pow(10.0, 0.1 * mat.sigma0_db), mat.falloff_exponent, mat.specular_fraction});
+    m.materials.push_back(
+        {std::pow(10.0, 0.1 * mat.sigma0_db), static_cast<float>(mat.falloff_exponent), mat.specular_fraction});
   auto check_materials = [&](const TriangleMesh& mesh, const std::string& what) {
     if (mesh.material.size() != mesh.triangle_count())
       throw DataError(what + ": " + std::to_string(mesh.material.size()) + " material ids for " +
@@ -479,42 +482,56 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
       const std::uint8_t dyn = h.object > 0 ? kPointDynamic : 0;
       // Radar equation for an extended surface: σ = σ⁰(θ)·R²ΔΩ/cos θ, SNR = K·G²·σ/R⁴
       // (sim_peers.md §1.9 step 2); the specular share does not come back.
-      const double sigma0 = mat.sigma0 * std::pow(cos_inc, mat.exponent);
+      const double sigma0 = mat.sigma0 * mat.falloff(cos_inc);
       const double w_total =
           m.gain_omega[i] * (1.0 - mat.specular) * sigma0 / (std::max(cos_inc, cmin) * t * t);
 
       const Vec3 zero = Vec3::Zero();
-      auto contribute = [&](double w, const Vec3& q_R) {
-        // Doppler = range rate of the surface point: r̂·(v_point − v_radar), positive receding.
-        const double r = q_R.norm();
-        if (h.object == 0) {  // static world: v_point = 0, v_d = −r̂·v_R
-          add(w, q_R, r, -q_R.dot(P.v_o_R) / r, r, zero, mat_id, obj_id, dyn);
-          return;
-        }
-        const Vec3 q_W = P.o_W + P.R_W_R * q_R;
-        const Vec3 v_W = m.point_velocity_W(h.object, q_W, actor_poses[k]);
-        const Vec3 v_rel_R = P.R_R_W * v_W - P.v_o_R;
-        add(w, q_R, r, q_R.dot(v_rel_R) / r, r, v_W, mat_id, obj_id, dyn);
-      };
-
       const Vec3 p_R = t * d_R;
       const double spread =
           cfg.range_spread ? std::min(max_spread, t * m.subray_width_rad * sin_inc / std::max(cos_inc, cmin)) : 0.0;
-      if (spread < 1e-6 * dR || sin_inc < 1e-6) {
-        contribute(w_total, p_R);
-      } else {
-        // The footprint covers ranges [t − δr/2, t + δr/2]: split its power over those bins and
-        // place each share on the tangent plane at the range of its bin's part of the footprint.
-        const Vec3 along = (d_R - d_R.dot(n_R) * n_R) / (sin_inc * sin_inc);  // d(range) = 1 per unit
-        const double lo = t - 0.5 * spread, hi = t + 0.5 * spread;
-        const double w_per_m = w_total / spread;
+      const bool split = !(spread < 1e-6 * dR || sin_inc < 1e-6);
+      // The footprint covers ranges [t − δr/2, t + δr/2]: its power is split over those bins, each
+      // share placed on the tangent plane at the range of its bin's part of the footprint:
+      // q = p + s·a with a = (d − (d·n)n)/sin²θ, so that d·a = 1 (range grows by s) and |a|² = 1/sin²θ.
+      const Vec3 along = split ? Vec3((d_R - d_R.dot(n_R) * n_R) / (sin_inc * sin_inc)) : zero;
+      const double lo = t - 0.5 * spread, hi = t + 0.5 * spread;
+      const double w_per_m = split ? w_total / spread : 0.0;
+      // Calls f(w, s) for each range bin's share of the footprint (or once, unsplit).
+      auto for_each_share = [&](auto&& f) {
+        if (!split) {
+          f(w_total, 0.0);
+          return;
+        }
         for (int b = static_cast<int>(std::floor(lo * inv_dR));; ++b) {
           const double e0 = b * dR;
           if (e0 >= hi) break;
           const double a0 = std::max(lo, e0), a1 = std::min(hi, e0 + dR);
           if (a1 <= a0) continue;
-          contribute(w_per_m * (a1 - a0), p_R + (0.5 * (a0 + a1) - t) * along);
+          f(w_per_m * (a1 - a0), 0.5 * (a0 + a1) - t);
         }
+      };
+      if (h.object == 0) {
+        // Static world: Doppler = −q̂·v_R (DESIGN.md). With q = p + s·a: q·v = t(d·v) + s(a·v) and
+        // |q|² = (t + s)² + s²·cot²θ, so each share costs one sqrt and no vector norm.
+        const double dv = d_R.dot(P.v_o_R), av = along.dot(P.v_o_R);
+        const double cot2 = split ? (cos_inc * cos_inc) / (sin_inc * sin_inc) : 0.0;
+        for_each_share([&](double w, double sh) {
+          const double mid = t + sh;
+          const double r = std::sqrt(mid * mid + sh * sh * cot2);
+          add(w, p_R + sh * along, r, -(t * dv + sh * av) / r, r, zero, mat_id, obj_id, dyn);
+        });
+      } else {
+        // An actor: the Doppler of each share is the range rate of its own surface point,
+        // r̂·(v_point − v_radar), with v_point from the actor's rigid-body motion.
+        for_each_share([&](double w, double sh) {
+          const Vec3 q_R = p_R + sh * along;
+          const double r = q_R.norm();
+          const Vec3 q_W = P.o_W + P.R_W_R * q_R;
+          const Vec3 v_W = m.point_velocity_W(h.object, q_W, actor_poses[k]);
+          const Vec3 v_rel_R = P.R_R_W * v_W - P.v_o_R;
+          add(w, q_R, r, q_R.dot(v_rel_R) / r, r, v_W, mat_id, obj_id, dyn);
+        });
       }
 
       // Ghosts of this ray: radar → specular point → second surface → back the same way.
@@ -531,7 +548,7 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
         const double L = t + h2.t;  // apparent range = half the round-trip path
         const double w =
             m.gain_omega[i] * mat.specular * mat.specular * (1.0 - mat2.specular) * mat2.sigma0 *
-            std::pow(cos2, mat2.exponent) / (std::max(cos2, cmin) * L * L);
+            mat2.falloff(cos2) / (std::max(cos2, cmin) * L * L);
         const Vec3 p2_W = b.o_W + static_cast<double>(h2.t) * b.d_W;
         const Vec3 v2_W = m.point_velocity_W(h2.object, p2_W, actor_poses[k]);
         const Vec3 d1_W = P.R_W_R * d_R;

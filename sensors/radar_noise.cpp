@@ -29,24 +29,48 @@ double angle_sigma_rad(double beamwidth_rad, double k, double snr_linear, double
 double quantise(double value, double step) { return std::round(value / step) * step; }
 
 double wrap_doppler(double v, double v_max) {
+  if (v >= -v_max && v < v_max) return v;  // the common case, and exactly what the fold gives
   const double span = 2.0 * v_max;
   return v - span * std::floor((v + v_max) / span);
 }
 
+namespace {
+// cos δ and sin δ of a small angle by their Taylor series: for |δ| ≤ 0.1 rad the first omitted term
+// is below 3e-17, so the result is the libm value to rounding, at a fraction of a sincos call.
+// Angle noise is ~0.01 rad; larger angles take the library path.
+void small_sincos(double a, double& s, double& c) {
+  if (std::abs(a) > 0.1) {
+    s = std::sin(a);
+    c = std::cos(a);
+    return;
+  }
+  const double a2 = a * a;
+  s = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0))));
+  c = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0 * (1.0 - a2 / 90.0))));
+}
+}  // namespace
+
 RadarPoint measure_detection(const RadarDetection& d, const RadarConfig& cfg, RadarRngStreams& rng) {
-  double range = d.p_R.norm();
-  double az = std::atan2(d.p_R.y(), d.p_R.x());
+  const double x = d.p_R.x(), y = d.p_R.y(), z = d.p_R.z();
   // sqrt, not hypot: hypot guards against overflow we cannot have and is several times slower.
-  double el = std::atan2(d.p_R.z(), std::sqrt(d.p_R.x() * d.p_R.x() + d.p_R.y() * d.p_R.y()));
+  const double rho = std::sqrt(x * x + y * y);
+  const double r0 = std::sqrt(rho * rho + z * z);
+  double range = r0;
+  // The reported angles are float fields: atan2f is exact enough for them and twice as fast.
+  float az = std::atan2(static_cast<float>(y), static_cast<float>(x));
+  float el = std::atan2(static_cast<float>(z), static_cast<float>(rho));
   double doppler = d.doppler_mps;
   double snr_db = 10.0 * std::log10(std::max(d.snr_linear, 1e-30));
 
   if (cfg.range_noise) range = std::max(0.0, range + rng.range.normal(0.0, cfg.range_sigma_m));
+  double d_az = 0.0, d_el = 0.0;
   if (cfg.angle_noise) {
-    az += rng.angle.normal() * angle_sigma_rad(cfg.azimuth_beamwidth_deg * kDeg, cfg.angle_noise_k, d.snr_linear,
-                                               cfg.azimuth_sigma_floor_deg * kDeg);
-    el += rng.angle.normal() * angle_sigma_rad(cfg.elevation_beamwidth_deg * kDeg, cfg.angle_noise_k, d.snr_linear,
-                                               cfg.elevation_sigma_floor_deg * kDeg);
+    d_az = rng.angle.normal() * angle_sigma_rad(cfg.azimuth_beamwidth_deg * kDeg, cfg.angle_noise_k, d.snr_linear,
+                                                cfg.azimuth_sigma_floor_deg * kDeg);
+    d_el = rng.angle.normal() * angle_sigma_rad(cfg.elevation_beamwidth_deg * kDeg, cfg.angle_noise_k, d.snr_linear,
+                                                cfg.elevation_sigma_floor_deg * kDeg);
+    az += static_cast<float>(d_az);
+    el += static_cast<float>(d_el);
   }
   if (cfg.doppler_noise) doppler += rng.doppler.normal(0.0, cfg.doppler_sigma_mps);
   if (cfg.doppler_quantisation) doppler = quantise(doppler, cfg.doppler_resolution_mps);
@@ -54,25 +78,32 @@ RadarPoint measure_detection(const RadarDetection& d, const RadarConfig& cfg, Ra
   if (cfg.snr_noise) snr_db += rng.snr.normal(0.0, cfg.snr_sigma_db);
 
   RadarPoint p;
-  if (cfg.angle_noise) {
-    const double ce = std::cos(el);
-    p.x = static_cast<float>(range * ce * std::cos(az));
-    p.y = static_cast<float>(range * ce * std::sin(az));
-    p.z = static_cast<float>(range * std::sin(el));
+  if (cfg.angle_noise && r0 > 0.0) {
+    // The noisy direction by the angle-addition identities from the exact one's cosines and sines
+    // (cos az = x/ρ, sin az = y/ρ, cos el = ρ/r, sin el = z/r): no trigonometric round trip.
+    const double ca = rho > 0.0 ? x / rho : 1.0, sa = rho > 0.0 ? y / rho : 0.0;
+    const double ce = rho / r0, se = z / r0;
+    double sda, cda, sde, cde;
+    small_sincos(d_az, sda, cda);
+    small_sincos(d_el, sde, cde);
+    const double ca2 = ca * cda - sa * sda, sa2 = sa * cda + ca * sda;
+    const double ce2 = ce * cde - se * sde, se2 = se * cde + ce * sde;
+    p.x = static_cast<float>(range * ce2 * ca2);
+    p.y = static_cast<float>(range * ce2 * sa2);
+    p.z = static_cast<float>(range * se2);
   } else {
-    // Direction unchanged: scale the exact position (no trigonometric round trip).
-    const double r0 = d.p_R.norm();
-    const Vec3 x = r0 > 0.0 ? Vec3(d.p_R * (range / r0)) : d.p_R;
-    p.x = static_cast<float>(x.x());
-    p.y = static_cast<float>(x.y());
-    p.z = static_cast<float>(x.z());
+    // Direction unchanged: scale the exact position.
+    const Vec3 q = r0 > 0.0 ? Vec3(d.p_R * (range / r0)) : d.p_R;
+    p.x = static_cast<float>(q.x());
+    p.y = static_cast<float>(q.y());
+    p.z = static_cast<float>(q.z());
   }
   p.doppler = static_cast<float>(doppler);
   p.snr_db = static_cast<float>(snr_db);
   p.power = static_cast<float>(snr_db + cfg.noise_floor_dbm);
   p.range = static_cast<float>(range);
-  p.azimuth = static_cast<float>(az);
-  p.elevation = static_cast<float>(el);
+  p.azimuth = az;
+  p.elevation = el;
   return p;
 }
 

@@ -20,7 +20,7 @@ class Rng {
   double uniform();                              // [0, 1)
   double uniform(double lo, double hi);          // [lo, hi)
   std::uint64_t uniform_index(std::uint64_t n);  // [0, n), unbiased
-  double normal();                               // N(0, 1)
+  double normal();                               // N(0, 1), ziggurat
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
   bool bernoulli(double p) { return uniform() < p; }
   std::uint64_t poisson(double mean);
@@ -28,8 +28,6 @@ class Rng {
  private:
   std::uint64_t s_[4];
   std::uint64_t origin_;  // the seed this stream was made from, for child()
-  bool has_spare_ = false;
-  double spare_ = 0.0;
 };
 
 // SplitMix64 finaliser: a good 64-bit mix, used to derive seeds.

@@ -43,13 +43,11 @@ TEST(AppRun, MineShortWritesTheDesignLayoutAndSchemaForEveryMethod) {
   }
   // The study's headline on this seed: IMU+Doppler drifts under 1 %.
   EXPECT_LT(m["methods"]["imu_doppler"]["final_drift_pct"].get<double>(), 1.0);
-  // The study's findings that this run reproduces (docs/RESULTS.md): scan-to-scan APDGICP and NDT
-  // are worse than scan-to-submap ICP, and at the Hugin's 0.1 s latency the arrival-time EKF pays
-  // for it while ekf_lagcomp removes most of it (APE at most half).
+  // The study's finding that this run reproduces (docs/RESULTS.md): scan-to-scan APDGICP and NDT
+  // are worse than scan-to-submap ICP. What latency does to the EKFs is checked against the same
+  // run at zero latency in app_e2e_study_test.cpp.
   for (const char* id : {"apdgicp", "ndt"})
     EXPECT_GT(metric(m, id, "final_drift_pct"), metric(m, "icp", "final_drift_pct")) << id;
-  EXPECT_LT(2.0 * m["methods"]["ekf_lagcomp"]["ape_trans_m"]["rmse"].get<double>(),
-            m["methods"]["ekf"]["ape_trans_m"]["rmse"].get<double>());
   EXPECT_TRUE(m["methods"]["ekf"]["nees"].is_object());
   EXPECT_TRUE(m["methods"]["imu_doppler"]["nees"].is_null());
   // No temporary folders left beside OUT.

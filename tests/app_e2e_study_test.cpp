@@ -16,17 +16,22 @@ const std::vector<std::string> kAllMethods = {"imu_doppler", "ekf", "ekf_dampene
                                               "icp_4dof", "apdgicp", "apdgicp_imu_prior", "ndt"};
 }  // namespace
 
-TEST(StudyMine, WithoutLatencyLagCompensationIsTheArrivalFilter) {
-  // The all-methods mine run (AppRun.MineShort...) checks that at the Hugin's 0.1 s latency
-  // ekf_lagcomp has at most half of ekf's APE. Here the latency is zero: a scan arrives when it is
-  // measured, there is nothing to compensate, and both filters fuse the same data at the same time.
-  const fs::path out = scratch("study_mine_no_latency");
-  run_scenario(request("mine_short.yaml", out, {"radar.latency_s=0", "methods=[ekf,ekf_lagcomp]"}));
-  const auto m = read_json(out / "metrics.json");
-  const double ape_ekf = m["methods"]["ekf"]["ape_trans_m"]["rmse"].get<double>();
-  const double ape_lag = m["methods"]["ekf_lagcomp"]["ape_trans_m"]["rmse"].get<double>();
-  EXPECT_NEAR(ape_lag, ape_ekf, 0.02 * ape_ekf + 1e-3) << "ekf " << ape_ekf << " m, ekf_lagcomp " << ape_lag << " m";
-  EXPECT_NEAR(metric(m, "ekf_lagcomp", "final_drift_pct"), metric(m, "ekf", "final_drift_pct"), 0.02);
+TEST(StudyMine, LagCompensationKeepsTheZeroLatencyAccuracyTheArrivalFilterLoses) {
+  // The same drive and scans with and without the Hugin's 0.1 s latency (no trigger). At zero
+  // latency a scan arrives when it is measured: ekf and ekf_lagcomp are then the same filter. At
+  // 0.1 s, ekf fuses each scan as if measured on arrival and loses accuracy; ekf_lagcomp fuses it at
+  // its measurement time and keeps the zero-latency APE. How much ekf loses varies with the seed
+  // (1.1–6.5× over seeds 1–5, docs/RESULTS.md; 2.6× on seed 1): the bound is 1.5×.
+  const fs::path out0 = scratch("study_mine_no_latency"), out1 = scratch("study_mine_latency");
+  run_scenario(request("mine_short.yaml", out0, {"radar.latency_s=0", "methods=[ekf,ekf_lagcomp]"}));
+  run_scenario(request("mine_short.yaml", out1, {"radar.latency_s=0.1", "methods=[ekf,ekf_lagcomp]"}));
+  const auto m0 = read_json(out0 / "metrics.json"), m1 = read_json(out1 / "metrics.json");
+  auto ape = [](const auto& m, const char* id) { return m["methods"][id]["ape_trans_m"]["rmse"].template get<double>(); };
+  const double ape0 = ape(m0, "ekf");
+  EXPECT_NEAR(ape(m0, "ekf_lagcomp"), ape0, 0.02 * ape0 + 1e-3);
+  EXPECT_NEAR(metric(m0, "ekf_lagcomp", "final_drift_pct"), metric(m0, "ekf", "final_drift_pct"), 0.02);
+  EXPECT_NEAR(ape(m1, "ekf_lagcomp"), ape0, 0.1 * ape0) << "lag compensation keeps the zero-latency APE";
+  EXPECT_GT(ape(m1, "ekf"), 1.5 * ape0) << "the arrival-time filter pays for the latency";
 }
 
 TEST(StudyCarpark, ScanToSubmapIcpBeatsImuDopplerInRpeRotationWithTheEagle) {

@@ -105,10 +105,15 @@ TEST(EgoVelocity, ThirtyPercentOutliersAndAMoverFallOut) {
   spec.doppler_sigma_mps = 0.02;
   spec.outlier_fraction = 0.30;
   spec.mover_fraction = 0.15;  // a truck coming the other way at 8 m/s
+  // 45 % of the points are not static, more than the 40 % REVE's iteration count is made for (37
+  // draws then miss an all-static sample with probability 1.2e-3 per scan). RANSAC is told the
+  // contamination, as a user would: 69 draws, a miss once in 3·10⁵ scans.
+  EgoVelocityConfig cfg;
+  cfg.outlier_probability = 0.5;
   for (int k = 0; k < 20; ++k) {
     const TrajectoryState s = f.cruise(0.5 * k);
     RadarScan scan = synth::make_scan(s, f.calib, spec, gen, k);
-    const EgoVelocityResult r = estimate_ego_velocity(scan, EgoVelocityConfig{}, rng);
+    const EgoVelocityResult r = estimate_ego_velocity(scan, cfg, rng);
     ASSERT_EQ(r.status, EgoVelocityStatus::kOk) << to_string(r.status);
     const Vec3 v_true = synth::radar_velocity(s, f.calib);
     EXPECT_LT((r.v_R - v_true).norm(), 0.02);

@@ -60,7 +60,7 @@ TEST(AhrsEmulated, HeadingDriftOverAnHourIsTheConfiguredRate) {
     AhrsEmulator em(e, HeadingOrigin::kWorld, cfg.rate_hz, Rng::stream(seed, "imu").child(4));
     const Quat q_W_S = test::euler_zyx(0.8, 0.01, -0.02);
     const long n = static_cast<long>(3600.0 * cfg.rate_hz);
-    Quat q;
+    Quat q = Quat::Identity();
     for (long k = 0; k <= n; ++k) q = em.update(q_W_S, Vec3(0, 0, kGravity));
     EXPECT_NEAR(std::abs(em.heading_error_rad()), 3.0 * kDeg, 1e-9);
     EXPECT_NEAR(heading_error(q, Quat::Identity(), q_W_S), em.heading_error_rad(), 1e-12);
@@ -231,7 +231,15 @@ TEST(AhrsFilter, EstimatesTheHorizontalGyroBiasFromGravity) {
   const Vec3 err = imu.ahrs().filter()->gyro_bias_rps() - truth.back().gyro_bias_rps;
   const Vec3 err_h = err - err.dot(up_S) * up_S;
   EXPECT_LT(err_h.norm(), 0.1 * 2.5e-3);
-  EXPECT_LT(tilt_error(s.back().q_N_S, truth.back().q_W_S), 0.1 * kDeg);
+  // With the bias learnt, the levelled attitude meets the MTi-30's 0.2° static roll/pitch spec:
+  // RMS over the last 450 s (one sample's error is itself noisy, ~0.1° RMS over seeds).
+  double sum2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = s.size() / 2; i < s.size(); ++i, ++n) {
+    const double e = tilt_error(s[i].q_N_S, truth[i].q_W_S);
+    sum2 += e * e;
+  }
+  EXPECT_LT(std::sqrt(sum2 / static_cast<double>(n)), 0.2 * kDeg);
 }
 
 TEST(AhrsMode, NoneLeavesOrientationUnset) {

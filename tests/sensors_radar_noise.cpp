@@ -3,10 +3,12 @@
 // ghost geometry and power, sidelobes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <vector>
 
 #include "radar_test_worlds.hpp"
 #include "sensors/radar.hpp"
@@ -123,10 +125,20 @@ TEST(RadarNoise, AngleResidualsFollowTheSnrDependentSigmaAndElevationIsNoisier) 
   ASSERT_GT(az.n, 20000u);
   EXPECT_NEAR(az.std, 1.0, 0.05);
   EXPECT_NEAR(el.std, 1.0, 0.05);
-  const auto az_raw = residual_moments(c, n, [](const RadarPoint& a, const RadarPoint& b) { return b.azimuth - a.azimuth; });
-  const auto el_raw =
-      residual_moments(c, n, [](const RadarPoint& a, const RadarPoint& b) { return b.elevation - a.elevation; });
-  EXPECT_GT(el_raw.std, 1.2 * az_raw.std);  // 1.7° vs 1.25° beams (sim_peers §1.9)
+  // Elevation is noisier than azimuth at every SNR (1.7° against 1.25° beams, sim_peers §1.9), so
+  // the median absolute residual is too. Medians, not σ: the few detections near the −60 dB
+  // threshold have σ of radians and would decide a raw σ on their own.
+  std::vector<double> abs_az, abs_el;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    for (std::size_t i = 0; i < std::min(c[k].points.size(), n[k].points.size()); ++i) {
+      abs_az.push_back(std::abs(n[k].points[i].azimuth - c[k].points[i].azimuth));
+      abs_el.push_back(std::abs(n[k].points[i].elevation - c[k].points[i].elevation));
+    }
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  EXPECT_GT(median(abs_el), 1.2 * median(abs_az));
 }
 
 TEST(RadarNoise, SnrResidualHasTheConfiguredSigma) {

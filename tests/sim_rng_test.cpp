@@ -45,6 +45,28 @@ TEST(Rng, NormalHasUnitVarianceAndZeroMean) {
   EXPECT_NEAR(s2 / n, 1.0, 0.01);
 }
 
+TEST(Rng, NormalMatchesTheGaussianTailsOnEveryZigguratPath) {
+  // Two-sided tail probabilities P(|x| > k) against erfc(k/√2), within 4 binomial σ: k = 1 and 2
+  // exercise the layers and wedges, 3.44 is where the ziggurat's tail path starts, 4 lies inside it.
+  Rng r(11);
+  const int n = 2000000;
+  const double ks[] = {0.5, 1.0, 2.0, 3.0, 3.442619855899, 4.0};
+  int beyond[6] = {0};
+  double s3 = 0, s4 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = r.normal();
+    for (int j = 0; j < 6; ++j) beyond[j] += std::abs(x) > ks[j];
+    s3 += x * x * x;
+    s4 += x * x * x * x;
+  }
+  for (int j = 0; j < 6; ++j) {
+    const double p = std::erfc(ks[j] / std::sqrt(2.0));
+    EXPECT_NEAR(static_cast<double>(beyond[j]) / n, p, 4.0 * std::sqrt(p * (1 - p) / n)) << "k = " << ks[j];
+  }
+  EXPECT_NEAR(s3 / n, 0.0, 0.01);  // skewness
+  EXPECT_NEAR(s4 / n, 3.0, 0.03);  // kurtosis: σ of the estimate is √(96/n) ≈ 0.007
+}
+
 TEST(Rng, UniformIndexIsUnbiasedAndInRange) {
   Rng r(3);
   int counts[7] = {0};

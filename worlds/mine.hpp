@@ -31,7 +31,7 @@ struct MineParams {
   int dead_ends = 6;                // dead-end drifts off boundary junctions
   double dead_end_length_m = 30.0;  // mean length (±30 %)
   double niches_per_km = 10.0;      // wall niches (not on the long straight)
-  double junction_radius_m = 5.1;   // junction chamber radius (dome)
+  double junction_radius_m = 6.0;   // junction chamber radius (dome); 6 m keeps the filleted route ≥ 2.2 m from the inner corners
 
   // Floor.
   double rut_depth_m = 0.04, rut_width_m = 0.6, rut_track_m = 1.8;
