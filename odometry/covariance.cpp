@@ -7,11 +7,18 @@
 
 namespace raydar {
 
+namespace {
+// Eigenvalues ascending: eigenvector column 0 is the normal.
+Mat3 plane_from(const Eigen::SelfAdjointEigenSolver<Mat3>& es) {
+  const Vec3 values(kPlaneNormalVariance, kPlaneTangentVariance, kPlaneTangentVariance);
+  return es.eigenvectors() * values.asDiagonal() * es.eigenvectors().transpose();
+}
+}  // namespace
+
 Mat3 plane_regularized(const Mat3& sample_cov) {
   Eigen::SelfAdjointEigenSolver<Mat3> es;
-  es.computeDirect(sample_cov);  // eigenvalues ascending: column 0 is the normal
-  const Vec3 values(1e-3, 1.0, 1.0);
-  return es.eigenvectors() * values.asDiagonal() * es.eigenvectors().transpose();
+  es.computeDirect(sample_cov);
+  return plane_from(es);
 }
 
 Mat3 sample_covariance(const std::vector<Vec3>& points, const std::size_t* idx, std::size_t n, const Vec3& origin) {
@@ -33,8 +40,10 @@ Vec3 normal_of(const Mat3& sample_cov) {
   return es.eigenvectors().col(0).normalized();
 }
 
-std::vector<Mat3> estimate_plane_covariances(const std::vector<Vec3>& points, const KdTree& tree, int k) {
+std::vector<Mat3> estimate_plane_covariances(const std::vector<Vec3>& points, const KdTree& tree, int k,
+                                             std::vector<Vec3>* normals) {
   std::vector<Mat3> covs(points.size(), Mat3::Identity());
+  if (normals) normals->assign(points.size(), Vec3::Zero());
   const std::size_t kk = static_cast<std::size_t>(std::max(k, 1));
   // Each point's result depends only on its own neighbourhood, so the parallel loop is deterministic.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -43,7 +52,10 @@ std::vector<Mat3> estimate_plane_covariances(const std::vector<Vec3>& points, co
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const std::size_t n = tree.knn(points[i], kk, idx.data(), d2.data());
       if (n < 5) continue;
-      covs[i] = plane_regularized(sample_covariance(points, idx.data(), n, points[i]));
+      Eigen::SelfAdjointEigenSolver<Mat3> es;
+      es.computeDirect(sample_covariance(points, idx.data(), n, points[i]));
+      covs[i] = plane_from(es);
+      if (normals) (*normals)[i] = es.eigenvectors().col(0).normalized();
     }
   });
   return covs;

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "odometry/covariance.hpp"
 #include "odometry/kdtree.hpp"
 #include "odometry/point_cloud.hpp"
 #include "odometry/registration.hpp"
@@ -91,12 +92,31 @@ struct RadarCovarianceModel {
     AsCoded,   // 4DRadarSLAM's R_z(φ)R_y(θ) with θ from +z: the radial axis gets d·sin σ_el and the
                // elevation tangent d·dist_var/400 (range and elevation swapped)
   };
+  // How an Intended C_r joins a point's PLANE-regularised covariance C = (1e-3 along the normal n,
+  // 1 m² along the tangents; odometry/covariance.hpp):
+  //   NormalScaled (default): C·(1 + σ_n²/1e-3) with σ_n² = nᵀC_r n. The normal variance becomes
+  //     1e-3 + σ_n², exactly what C + C_r has along n, and the disc keeps its 1000 : 1 shape.
+  //   Additive: C + C_r. The PLANE disc is a unit-scale shape (its 1 m² tangent variance says "the
+  //     in-plane offset to the nearest neighbour carries no information"), while C_r is a physical
+  //     variance in m² that reaches it: d·sin(1.7°) = 1 m at 34 m. Its elevation and azimuth spread
+  //     then sits across floors and side walls, the sum loses (or inverts) the disc's anisotropy, and
+  //     the in-plane nearest-neighbour offsets between two scans' sampling grids, which are
+  //     systematic, pull on rotation as hard as the surfaces' normal residuals. On ideal Eagle-like
+  //     car-park scans this biased roll and pitch by −2.7e-4 / −4.1e-4 rad per keyframe
+  //     (docs/ODOMETRY_SCAN_MATCHING.md); kept to reproduce it.
+  enum class Fusion { NormalScaled, Additive };
   double dist_var = 0.86;          // "range uncertainty at 100 m" (4DRadarSLAM README), σ_r = d·dist_var/400
   double azimuth_var_deg = 0.5;
   double elevation_var_deg = 1.0;
   Axes axes = Axes::Intended;
+  Fusion fusion = Fusion::NormalScaled;
 
   Mat3 covariance(const Vec3& p) const;
+  // nᵀ C(p) n for a unit n (0 for n = 0).
+  double variance_along(const Vec3& p, const Vec3& n) const;
+  // An Intended point's GICP covariance: its PLANE covariance C_plane (unit normal n, or n = 0 for
+  // an identity covariance without shape, which gets C_plane + C_r) with C_r(p) folded in by `fusion`.
+  Mat3 fused(const Mat3& C_plane, const Vec3& n, const Vec3& p) const;
 };
 
 // GICP: r = T a − b, M = (C_b + R C_a Rᵀ)⁻¹ for the nearest target point b (fast_gicp). With a

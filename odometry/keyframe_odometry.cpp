@@ -15,17 +15,29 @@ void KeyframeOdometry::set_calibration(const Calibration& calib) {
 
 void KeyframeOdometry::add_imu(const ImuSample& sample) { prior_.add_imu(sample); }
 
+PointCloud apdgicp_cloud(const std::vector<Vec3>& points_R, const KeyframeOdometryConfig& cfg, KdTree* tree) {
+  PointCloud c;
+  c.points = preprocess(points_R, cfg.preprocess);
+  *tree = KdTree(c.points);
+  if (cfg.radar.axes == RadarCovarianceModel::Axes::Intended) {
+    // Each point's measurement spread in its own sensor frame, folded in once (the APDGICP term
+    // computed where it physically applies; see RadarCovarianceModel::Fusion in factors.hpp).
+    std::vector<Vec3> normals;
+    c.covs = estimate_plane_covariances(c.points, *tree, cfg.covariance_knn, &normals);
+    for (std::size_t i = 0; i < c.size(); ++i) c.covs[i] = cfg.radar.fused(c.covs[i], normals[i], c.points[i]);
+  } else {
+    // As coded: the radar term is added at each association instead (GicpFactor).
+    c.covs = estimate_plane_covariances(c.points, *tree, cfg.covariance_knn);
+  }
+  return c;
+}
+
 KeyframeOdometry::Frame KeyframeOdometry::make_frame(const RadarScan& scan) const {
   Frame f;
-  f.cloud.points = preprocess(radar_points_R(scan), cfg_.preprocess);
   if (cfg_.matcher == KeyframeOdometryConfig::Matcher::Apdgicp) {
-    f.tree = KdTree(f.cloud.points);
-    f.cloud.covs = estimate_plane_covariances(f.cloud.points, f.tree, cfg_.covariance_knn);
-    if (cfg_.radar.axes == RadarCovarianceModel::Axes::Intended) {
-      // Each point's measurement spread in its own sensor frame, added once (the APDGICP term
-      // computed where it physically applies; see factors.hpp).
-      for (std::size_t i = 0; i < f.cloud.size(); ++i) f.cloud.covs[i] += cfg_.radar.covariance(f.cloud.points[i]);
-    }
+    f.cloud = apdgicp_cloud(radar_points_R(scan), cfg_, &f.tree);
+  } else {
+    f.cloud.points = preprocess(radar_points_R(scan), cfg_.preprocess);
   }
   return f;
 }

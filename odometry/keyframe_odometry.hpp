@@ -58,6 +58,11 @@ struct KeyframeOdometryConfig {
   ImuDopplerConfig prior;
 };
 
+// One scan's APDGICP cloud from its radar-frame points: preprocessing, the k-NN PLANE covariances
+// and, with Intended axes, each point's radar covariance folded in (RadarCovarianceModel::fused).
+// `tree` is rebuilt over the returned points (it stays valid when the cloud is moved).
+PointCloud apdgicp_cloud(const std::vector<Vec3>& points_R, const KeyframeOdometryConfig& cfg, KdTree* tree);
+
 class KeyframeOdometry : public ScanMatcher {
  public:
   KeyframeOdometry(std::string id, KeyframeOdometryConfig cfg, std::uint64_t seed);

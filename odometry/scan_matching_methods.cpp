@@ -94,6 +94,9 @@ KeyframeOdometryConfig parse_keyframe_config(const ConfigNode& n, const std::str
     c.radar.axes = n.get_enum("radar_covariance_axes", "intended", {"intended", "as_coded"}) == "as_coded"
                        ? RadarCovarianceModel::Axes::AsCoded
                        : RadarCovarianceModel::Axes::Intended;
+    c.radar.fusion = n.get_enum("radar_covariance_fusion", "normal_scaled", {"normal_scaled", "additive"}) == "additive"
+                         ? RadarCovarianceModel::Fusion::Additive
+                         : RadarCovarianceModel::Fusion::NormalScaled;
   } else {
     c.ndt.resolution_m = n.get_in("resolution_m", c.ndt.resolution_m, 0.05, 100.0);
     c.ndt.min_points_per_voxel = static_cast<int>(n.get_int_in("min_points_per_voxel", c.ndt.min_points_per_voxel, 3, 10000));

@@ -48,13 +48,13 @@ TEST(StudyCarpark, ScanToSubmapIcpBeatsImuDopplerInRpeRotationWithTheEagle) {
   for (const auto& id : kAllMethods) EXPECT_FALSE(m["methods"][id]["diverged"].get<bool>()) << id;
 }
 
-TEST(StudyCarpark, IdealEagleScansGiveEveryMethodButApdgicpImuPriorUnderTwoPercentDrift) {
+TEST(StudyCarpark, IdealEagleScansGiveEveryMethodUnderTwoPercentDrift) {
   // The Eagle's geometry with every radar error switched off (the IMU stays the VN-100): each
-  // method's drift is then its own, not the sensor's. The issue asks for < 2 % from every method;
-  // `apdgicp_imu_prior` ends at 2.4 % here (and `apdgicp` at 1.5 %), almost all of it roll/pitch
-  // error that builds up over the ~340 keyframe changes while yaw stays within 0.5 deg
-  // (docs/RESULTS.md; open in the scan-matching issue). It is held to finishing without
-  // divergence, not to 2 %.
+  // method's drift is then its own, not the sensor's. The issue asks for < 2 % from every method.
+  // The APDGICP methods need the radar covariance folded into the PLANE disc by its normal
+  // variance (RadarCovarianceModel::Fusion::NormalScaled): added to the disc instead, it biased
+  // every keyframe's roll and pitch and gave 2.1 % / 2.8 % (apdgicp / apdgicp_imu_prior) against
+  // 0.7 % / 1.5 % now (docs/ODOMETRY_SCAN_MATCHING.md).
   const fs::path out = scratch("study_carpark_ideal");
   std::vector<std::string> sets;
   for (const char* k : {"range_noise", "angle_noise", "doppler_noise", "snr_noise", "clutter", "ghosts", "sidelobes"})
@@ -65,6 +65,6 @@ TEST(StudyCarpark, IdealEagleScansGiveEveryMethodButApdgicpImuPriorUnderTwoPerce
   const auto m = read_json(out / "metrics.json");
   for (const auto& id : kAllMethods) {
     EXPECT_FALSE(m["methods"][id]["diverged"].get<bool>()) << id;
-    if (id != "apdgicp_imu_prior") EXPECT_LT(metric(m, id, "final_drift_pct"), 2.0) << id;
+    EXPECT_LT(metric(m, id, "final_drift_pct"), 2.0) << id;
   }
 }

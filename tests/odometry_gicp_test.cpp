@@ -2,6 +2,7 @@
 // synthetic tunnel drives.
 #include <gtest/gtest.h>
 
+#include "odometry/factors.hpp"
 #include "odometry/keyframe_odometry.hpp"
 #include "odometry/scan_matching_methods.hpp"
 #include "odometry_scan_synthetic.hpp"
@@ -78,6 +79,57 @@ TEST(ApdgicpOdometry, RejectedJumpsKeepTheGuessAndLatchDiverged) {
   EXPECT_EQ(r.fresh, 1u);
   EXPECT_TRUE(m.diverged());
   EXPECT_GT(r.final_drift_pct, 4.0);  // the poses are the (biased) prior's
+}
+
+// Two exact scans of the hall on the radar simulator's fixed angular grid (Hugin cells of
+// 1.25° × 1.7° with 4 × 4 sub-rays), one keyframe step apart (0.5 m, 1.7°), at nine spots. Each
+// pair is registered from the true relative pose with convergence tightened to 1e-7, so the result
+// is the cost's own minimum: with exact data any offset from the truth is a bias of the cost.
+struct PairBias {
+  double rot_rad = 0.0, trans_m = 0.0;  // mean over the pairs of ‖log R_err‖, ‖t_err‖
+};
+PairBias mean_grid_pair_bias(RadarCovarianceModel::Fusion fusion) {
+  KeyframeOdometryConfig cfg = default_keyframe_config("apdgicp");  // Hugin radar covariance
+  cfg.radar.fusion = fusion;
+  RegistrationConfig reg = cfg.registration;
+  reg.max_iterations = 200;
+  reg.rotation_eps_rad = 1e-7;
+  reg.translation_eps_m = 1e-7;
+  const synth::Scene scene = synth::hall(40.0);
+  const synth::SensorModel sensor;  // 80° × 30°, 42 m
+  const Iso3 T_kf_cur = make_iso(Quat(Eigen::AngleAxisd(0.03, Vec3::UnitZ())), Vec3(0.5, 0.05, 0.0));
+  PairBias bias;
+  int pairs = 0;
+  for (const double y0 : {-3.0, 0.0, 3.0})
+    for (const double x0 : {-5.0, 0.0, 5.0}) {
+      const Iso3 T_W_kf = make_iso(Quat::Identity(), Vec3(x0, y0, 0.2));
+      KdTree kf_tree, cur_tree;
+      const PointCloud kf = apdgicp_cloud(synth::grid_scan_points(scene, T_W_kf, sensor, 0.3125, 0.425), cfg, &kf_tree);
+      const PointCloud cur = apdgicp_cloud(synth::grid_scan_points(scene, T_W_kf * T_kf_cur, sensor, 0.3125, 0.425), cfg, &cur_tree);
+      GicpFactor factor(kf, kf_tree, cur, cfg.registration.max_correspondence_distance_m);
+      const RegistrationResult r = register_scan(factor, T_kf_cur, reg);
+      const Iso3 E = T_kf_cur.inverse() * r.T;
+      bias.rot_rad += so3::angle(Quat(E.linear()));
+      bias.trans_m += E.translation().norm();
+      ++pairs;
+    }
+  bias.rot_rad /= pairs;
+  bias.trans_m /= pairs;
+  return bias;
+}
+
+// The fix for the ideal-car-park roll/pitch drift (docs/ODOMETRY_SCAN_MATCHING.md): adding the
+// radar covariance (physical m², up to ~1 m² across the beam at 34 m) to the unit-scale PLANE disc
+// spoils the disc's 1000 : 1 shape, and the systematic in-plane offsets between two sampling grids
+// then bias the fit. Scaling the disc by its normal variance keeps the shape and the bias drops.
+TEST(ApdgicpRadarCovariance, NormalScaledFusionRemovesTheBiasThatAddingItToThePlaneDiscCauses) {
+  const PairBias additive = mean_grid_pair_bias(RadarCovarianceModel::Fusion::Additive);
+  const PairBias scaled = mean_grid_pair_bias(RadarCovarianceModel::Fusion::NormalScaled);
+  EXPECT_GT(additive.trans_m, 0.015);  // measured 2.3 cm, 0.81 mrad
+  EXPECT_GT(additive.rot_rad, 6e-4);
+  EXPECT_LT(scaled.trans_m, 0.01);     // measured 0.7 cm, 0.35 mrad
+  EXPECT_LT(scaled.rot_rad, 4.5e-4);
+  EXPECT_LT(scaled.rot_rad, 0.6 * additive.rot_rad);
 }
 
 }  // namespace

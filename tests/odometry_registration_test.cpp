@@ -2,6 +2,7 @@
 // against finite differences, and each factor recovering a known relative pose.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "odometry/covariance.hpp"
@@ -238,6 +239,37 @@ TEST(RadarCovarianceModel, IntendedPutsRangeStdOnTheRayAndAsCodedSwapsItWithElev
   // Azimuth tangent is the same in both.
   const Vec3 e_az = Vec3(-p.y(), p.x(), 0).normalized();
   EXPECT_NEAR(e_az.dot(m.covariance(p) * e_az), std::pow(d * std::sin(0.5 * kDeg), 2), 1e-12);
+}
+
+TEST(RadarCovarianceModel, NormalScaledFusionGivesTheAdditiveNormalVarianceAndKeepsTheDiscShape) {
+  // A floor point 20 m ahead, 0.7 m below the radar, with the Hugin's spreads: C_r across the beam
+  // (0.35 m² in elevation) is a third of the PLANE disc's 1 m² tangent variance.
+  const Vec3 p(20.0, 3.0, -0.7), n = Vec3::UnitZ();
+  Mat3 sample = Mat3::Zero();
+  sample.diagonal() << 0.4, 0.3, 1e-6;
+  const Mat3 C_plane = plane_regularized(sample);
+  RadarCovarianceModel m{0.54, 1.25, 1.7, RadarCovarianceModel::Axes::Intended};
+  const double s_n2 = m.variance_along(p, n);
+  EXPECT_NEAR(s_n2, n.dot(m.covariance(p) * n), 1e-14);
+  EXPECT_GT(s_n2, 0.3);
+  const Mat3 scaled = m.fused(C_plane, n, p);
+  m.fusion = RadarCovarianceModel::Fusion::Additive;
+  const Mat3 added = m.fused(C_plane, n, p);
+  EXPECT_LT((added - (C_plane + m.covariance(p))).norm(), 1e-14);
+  // Along the normal both give 1e-3 + σ_n².
+  EXPECT_NEAR(n.dot(scaled * n), kPlaneNormalVariance + s_n2, 1e-12);
+  EXPECT_NEAR(n.dot(added * n), kPlaneNormalVariance + s_n2, 1e-12);
+  // Scaled: still a disc around n, tangents 1000 × the normal, and no tangent–normal coupling.
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(scaled);
+  EXPECT_NEAR(es.eigenvalues()(1) / es.eigenvalues()(0), kPlaneTangentVariance / kPlaneNormalVariance, 1e-6);
+  EXPECT_NEAR(std::abs(es.eigenvectors().col(0).dot(n)), 1.0, 1e-12);
+  // Added: the elevation spread tilts the ellipse and leaves a largest : smallest ratio of 3.3.
+  const Eigen::SelfAdjointEigenSolver<Mat3> ea(added);
+  EXPECT_LT(ea.eigenvalues()(2) / ea.eigenvalues()(0), 4.0);
+  EXPECT_GT(std::abs((added * n).head<2>().norm()), 1e-3);
+  // A point without shape (identity covariance, n = 0) gets the plain sum in either mode.
+  m.fusion = RadarCovarianceModel::Fusion::NormalScaled;
+  EXPECT_LT((m.fused(Mat3::Identity(), Vec3::Zero(), p) - (Mat3::Identity() + m.covariance(p))).norm(), 1e-14);
 }
 
 // Two scans of the room from known poses.

@@ -116,6 +116,23 @@ inline std::vector<Vec3> scan_points(const Scene& scene, const Iso3& T_W_S, cons
   return out;
 }
 
+// Exact points on a fixed angular grid in the sensor frame (cell centres of daz × del over the
+// FOV), as the radar simulator's stratified sub-rays sample a scene: two scans from different
+// poses see the surfaces at different, systematically offset spots.
+inline std::vector<Vec3> grid_scan_points(const Scene& scene, const Iso3& T_W_S, const SensorModel& m, double daz_deg, double del_deg) {
+  std::vector<Vec3> out;
+  const double deg = M_PI / 180.0;
+  const int n_az = static_cast<int>(std::floor(m.fov_az_deg / daz_deg)), n_el = static_cast<int>(std::floor(m.fov_el_deg / del_deg));
+  for (int i = 0; i < n_az; ++i)
+    for (int j = 0; j < n_el; ++j) {
+      const double az = (-0.5 * m.fov_az_deg + (i + 0.5) * daz_deg) * deg, el = (-0.5 * m.fov_el_deg + (j + 0.5) * del_deg) * deg;
+      const Vec3 d_S(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const double t = scene.cast(T_W_S.translation(), T_W_S.linear() * d_S);
+      if (t < m.max_range_m) out.push_back(t * d_S);
+    }
+  return out;
+}
+
 // A radar scan (radar frame R) with Doppler from the radar-frame velocity v_R of a static scene.
 inline RadarScan radar_scan(const Scene& scene, const Iso3& T_W_R, const Vec3& v_R, double t, std::uint32_t seq,
                             const SensorModel& m, Rng& rng) {
