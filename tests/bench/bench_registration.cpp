@@ -46,10 +46,11 @@ const Drive& hugin_drive() {
   return d;
 }
 
-void BM_ScanMatcher(benchmark::State& state, const std::string& id) {
+// `params`: the method's scenario keys (odometry.<id>), "{}" for the defaults.
+void BM_ScanMatcher(benchmark::State& state, const std::string& id, const std::string& params) {
   tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
   const Drive& d = hugin_drive();
-  const Config cfg = Config::from_string("{}", "bench");
+  const Config cfg = Config::from_string(params, "bench");
   std::unique_ptr<OdometryMethod> m;
   std::size_t k = 0, points = 0;
   for (auto _ : state) {
@@ -68,11 +69,15 @@ void BM_ScanMatcher(benchmark::State& state, const std::string& id) {
   state.counters["points_per_scan"] = static_cast<double>(points) / static_cast<double>(state.iterations());
   state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK_CAPTURE(BM_ScanMatcher, icp, std::string("icp"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ScanMatcher, icp_4dof, std::string("icp_4dof"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ScanMatcher, apdgicp, std::string("apdgicp"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ScanMatcher, apdgicp_imu_prior, std::string("apdgicp_imu_prior"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ScanMatcher, ndt, std::string("ndt"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanMatcher, icp, std::string("icp"), std::string("{}"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanMatcher, icp_4dof, std::string("icp_4dof"), std::string("{}"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanMatcher, apdgicp, std::string("apdgicp"), std::string("{}"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanMatcher, apdgicp_imu_prior, std::string("apdgicp_imu_prior"), std::string("{}"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScanMatcher, ndt, std::string("ndt"), std::string("{}"))->Unit(benchmark::kMillisecond);
+// The radar covariance added to the PLANE disc instead of scaling it (the fusion before the
+// ideal-car-park fix), for an A/B figure on the same machine load.
+BENCHMARK_CAPTURE(BM_ScanMatcher, apdgicp_additive, std::string("apdgicp"), std::string("{radar_covariance_fusion: additive}"))
+    ->Unit(benchmark::kMillisecond);
 
 // The pieces, on one scan.
 void BM_RegistrationPreprocess(benchmark::State& state) {
