@@ -75,11 +75,17 @@ std::optional<OdometryEstimate> KeyframeOdometry::add_radar(const RadarScan& sca
     Iso3 T_kf_cur = last_.T;
     if (!last_.converged) fresh = false;
     if (fresh && cfg_.transform_thresholding) {
+      // The bounds are per scan interval. After rejected scans prev_trans_ is the last accepted
+      // estimate (or the guess built on it) and is stale by several intervals, so the bound grows
+      // with them: a fixed bound would reject every later, correct registration in a turn and the
+      // method could never recover from a single failure.
       const Iso3 radar_delta = prev_trans_.inverse() * T_kf_cur;
-      if (radar_delta.translation().norm() > cfg_.max_acceptable_trans_m ||
-          so3::angle(Quat(radar_delta.linear())) > cfg_.max_acceptable_angle_rad)
+      const double k = static_cast<double>(cfg_.use_prior ? 1 : intervals_since_fresh_);
+      if (radar_delta.translation().norm() > k * cfg_.max_acceptable_trans_m ||
+          so3::angle(Quat(radar_delta.linear())) > k * cfg_.max_acceptable_angle_rad)
         fresh = false;
     }
+    intervals_since_fresh_ = fresh ? 1 : intervals_since_fresh_ + 1;
     if (!fresh) T_kf_cur = guess;
     prev_trans_ = T_kf_cur;
     const Iso3 T_W_R = T_W_Rkf_ * T_kf_cur;

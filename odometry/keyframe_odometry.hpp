@@ -5,8 +5,9 @@
 //           IMU+Doppler increment between the two scans when use_prior (apdgicp_imu_prior, ndt);
 //   match   source = this scan, target = the keyframe scan (APDGICP or NDT);
 //   reject  a registration that does not converge, or whose motion relative to the previous scan
-//           exceeds max_acceptable_*: the guess is kept and the estimate is not fresh
-//           (hdl_graph_slam's rejection; 4DRadarSLAM's code applies the jump anyway, see docs);
+//           exceeds max_acceptable_* per scan interval since the last accepted scan: the guess is
+//           kept and the estimate is not fresh (hdl_graph_slam's rejection; 4DRadarSLAM's code
+//           applies the jump anyway, see docs);
 //   pose    T_W_R = T_W_Rkf · T_kf_cur;
 //   key     a new keyframe when ‖t‖ ≥ keyframe_delta_trans_m or angle ≥ keyframe_delta_angle_rad
 //           relative to the keyframe (full rotation angle, as 4DRadarSLAM).
@@ -96,6 +97,7 @@ class KeyframeOdometry : public ScanMatcher {
   std::optional<Iso3> D_prev_;  // dead-reckoning pose at the previous scan
   RegistrationResult last_;
   int streak_ = 0;
+  int intervals_since_fresh_ = 1;  // scan intervals spanned by prev_trans_'s staleness
   std::size_t failed_ = 0, keyframes_ = 0;
   bool diverged_ = false;
 };

@@ -81,6 +81,56 @@ TEST(ApdgicpOdometry, RejectedJumpsKeepTheGuessAndLatchDiverged) {
   EXPECT_GT(r.final_drift_pct, 4.0);  // the poses are the (biased) prior's
 }
 
+// A turn in the hall at 0.8 m/s on a 2.5 m radius (18°/s, 1.8° per scan at 10 Hz) with two empty
+// scans: those two registrations fail. Without a prior the guess stays at the last accepted
+// motion, so the next scan's correct result lies three intervals (5.5°) from it. A fixed 3° bound
+// would reject it and every later one (the turn only widens the gap) and the method would be lost.
+TEST(ApdgicpOdometry, WithoutPriorRecoversFromFailedScansInATurn) {
+  const synth::Scene scene = synth::hall(40.0);
+  const double speed = 0.8, radius = 2.5, rate = speed / radius;
+  PoseTrajectory samples;
+  for (double t = 0.0; t <= 6.5; t += 0.05) {
+    StampedPose p;
+    p.t = t;
+    p.p_W = Vec3(10.0 + radius * std::sin(rate * t), radius * (1.0 - std::cos(rate * t)), 0.0);
+    p.q_W_B = Quat(Eigen::AngleAxisd(rate * t, Vec3::UnitZ()));
+    samples.push_back(p);
+  }
+  const Trajectory traj = Trajectory::fit(samples);
+  Calibration calib;
+  calib.T_B_radar = make_iso(Quat::Identity(), Vec3(0.3, 0.0, 0.6));
+  KeyframeOdometry m("apdgicp", eagle_config("apdgicp"), 1);
+  m.set_calibration(calib);
+  synth::SensorModel sensor;
+  sensor.fov_az_deg = 120.0;
+  sensor.rays = 4000;
+  Rng rng = Rng::stream(3, "turn");
+  double t_imu = 0.0;
+  std::uint32_t seq = 0;
+  std::size_t stale_after_gap = 0;
+  Iso3 first_est = Iso3::Identity(), first_true = Iso3::Identity(), last_est = Iso3::Identity(), last_true = Iso3::Identity();
+  for (double t = 0.1; t <= 6.0; t += 0.1, ++seq) {
+    for (; t_imu <= t; t_imu += 0.005) m.add_imu(synth::ideal_imu(traj, t_imu));
+    const TrajectoryState s = traj.state(t);
+    RadarScan scan = synth::radar_scan(scene, s.T_W_B() * calib.T_B_radar, synth::radar_velocity_R(s, calib.T_B_radar), t, seq, sensor, rng);
+    if (seq == 20 || seq == 21) scan.points.clear();
+    const auto e = m.add_radar(scan);
+    ASSERT_TRUE(e);
+    if (seq == 20 || seq == 21) EXPECT_FALSE(e->fresh);
+    if (seq > 21 && !e->fresh) ++stale_after_gap;
+    last_est = make_iso(e->q_W_B, e->p_W);
+    last_true = s.T_W_B();
+    if (seq == 0) first_est = last_est, first_true = last_true;
+  }
+  EXPECT_EQ(stale_after_gap, 0u);
+  EXPECT_FALSE(m.diverged());
+  // The missed motion (0.16 m, 3.7°) is not lost: the next scan is matched to the keyframe, not to
+  // the stale guess. What remains at the end of the 4.7 m, 135° turn is registration error.
+  const Iso3 E = (first_true * first_est.inverse() * last_est).inverse() * last_true;
+  EXPECT_LT(E.translation().norm(), 0.15);
+  EXPECT_LT(so3::angle(Quat(E.linear())) * 180.0 / M_PI, 2.0);
+}
+
 // Two exact scans of the hall on the radar simulator's fixed angular grid (Hugin cells of
 // 1.25° × 1.7° with 4 × 4 sub-rays), one keyframe step apart (0.5 m, 1.7°), at nine spots. Each
 // pair is registered from the true relative pose with convergence tightened to 1e-7, so the result
