@@ -82,6 +82,14 @@ Scratch& scratch() {
   return s;
 }
 
+// Swerling-I, square-law detector: detected when u < Pd = Pfa^(1/(1+SNR)) = exp(−x), x = T/(1+SNR).
+// exp(−x) ≥ 1 − x, so u < 1 − x decides "detected" without the exp (most strong returns), with
+// exactly the decisions of the full test.
+bool swerling_detect(double u, double T, double snr) {
+  const double x = T / (1.0 + snr);
+  return u < 1.0 - x || u < std::exp(-x);
+}
+
 void reset_packet(RTCRayHit8& rh) {
   for (int j = 0; j < 8; ++j) {
     rh.ray.tnear[j] = 0.0f;
@@ -438,10 +446,11 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
 
   const double inv_dR = 1.0 / dR;
   // r = |q_R| is passed in: it is needed for the Doppler too, and one sqrt per share matters here.
+  // bin < 0: the bin of range r; otherwise the caller's (a footprint share knows its bin).
   auto add = [&](double w, const Vec3& q_R, double r, double doppler, double true_range, const Vec3& v_W,
-                 std::uint16_t material, std::uint32_t object_id, std::uint8_t flags) {
+                 std::uint16_t material, std::uint32_t object_id, std::uint8_t flags, int bin = -1) {
     if (!(r >= cfg.min_range_m && r < cfg.max_range_m) || !(w > 0.0)) return;
-    const int b = std::min(static_cast<int>(r * inv_dR), m.n_bins - 1);
+    const int b = std::min(bin >= 0 ? bin : static_cast<int>(r * inv_dR), m.n_bins - 1);
     BinAcc& acc = s.bins[static_cast<std::size_t>(b)];
     if (acc.w == 0.0) s.touched.push_back(b);
     acc.w += w;
@@ -497,10 +506,10 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
       const Vec3 along = split ? Vec3((d_R - d_R.dot(n_R) * n_R) / (sin_inc * sin_inc)) : zero;
       const double lo = t - 0.5 * spread, hi = t + 0.5 * spread;
       const double w_per_m = split ? w_total / spread : 0.0;
-      // Calls f(w, s) for each range bin's share of the footprint (or once, unsplit).
+      // Calls f(w, s, bin) for each range bin's share of the footprint (or once, unsplit, bin −1).
       auto for_each_share = [&](auto&& f) {
         if (!split) {
-          f(w_total, 0.0);
+          f(w_total, 0.0, -1);
           return;
         }
         for (int b = static_cast<int>(std::floor(lo * inv_dR));; ++b) {
@@ -508,29 +517,35 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
           if (e0 >= hi) break;
           const double a0 = std::max(lo, e0), a1 = std::min(hi, e0 + dR);
           if (a1 <= a0) continue;
-          f(w_per_m * (a1 - a0), 0.5 * (a0 + a1) - t);
+          f(w_per_m * (a1 - a0), 0.5 * (a0 + a1) - t, b);
         }
       };
       if (h.object == 0) {
         // Static world: Doppler = −q̂·v_R (DESIGN.md). With q = p + s·a: q·v = t(d·v) + s(a·v) and
-        // |q|² = (t + s)² + s²·cot²θ, so each share costs one sqrt and no vector norm.
+        // |q|² = m² + e with m = t + s and e = s²·cot²θ. The footprint is one sub-ray wide, so
+        // s·cotθ ≤ t·(sub-ray width)/2 and e/m² ≤ (t·width/2m)² < 1e-4 inside the range gate:
+        // |q| = m(1 + e/2m²) and 1/|q| = (1/m)(1 − e/2m²) are exact to ~1e-9 relative, for one
+        // division per share instead of a sqrt and a division.
         const double dv = d_R.dot(P.v_o_R), av = along.dot(P.v_o_R);
         const double cot2 = split ? (cos_inc * cos_inc) / (sin_inc * sin_inc) : 0.0;
-        for_each_share([&](double w, double sh) {
+        for_each_share([&](double w, double sh, int bin) {
           const double mid = t + sh;
-          const double r = std::sqrt(mid * mid + sh * sh * cot2);
-          add(w, p_R + sh * along, r, -(t * dv + sh * av) / r, r, zero, mat_id, obj_id, dyn);
+          const double inv_mid = 1.0 / mid;
+          const double half_rel = 0.5 * sh * sh * cot2 * inv_mid * inv_mid;
+          const double r = mid * (1.0 + half_rel);
+          add(w, p_R + sh * along, r, -(t * dv + sh * av) * (inv_mid * (1.0 - half_rel)), r, zero, mat_id, obj_id, dyn,
+              bin);
         });
       } else {
         // An actor: the Doppler of each share is the range rate of its own surface point,
         // r̂·(v_point − v_radar), with v_point from the actor's rigid-body motion.
-        for_each_share([&](double w, double sh) {
+        for_each_share([&](double w, double sh, int bin) {
           const Vec3 q_R = p_R + sh * along;
           const double r = q_R.norm();
           const Vec3 q_W = P.o_W + P.R_W_R * q_R;
           const Vec3 v_W = m.point_velocity_W(h.object, q_W, actor_poses[k]);
           const Vec3 v_rel_R = P.R_R_W * v_W - P.v_o_R;
-          add(w, q_R, r, q_R.dot(v_rel_R) / r, r, v_W, mat_id, obj_id, dyn);
+          add(w, q_R, r, q_R.dot(v_rel_R) / r, r, v_W, mat_id, obj_id, dyn, bin);
         });
       }
 
@@ -564,8 +579,7 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
     for (int b : s.touched) {
       BinAcc& acc = s.bins[static_cast<std::size_t>(b)];
       const double snr = acc.w;
-      // Swerling-I, square-law detector: Pd = Pfa^(1/(1+SNR)) = exp(−T/(1+SNR)).
-      const bool detected = swerling ? streams.detection.uniform() < std::exp(-T / (1.0 + snr)) : snr >= T;
+      const bool detected = swerling ? swerling_detect(streams.detection.uniform(), T, snr) : snr >= T;
       if (detected) {
         RadarDetection d;
         d.snr_linear = snr;
@@ -605,7 +619,7 @@ RadarScan RadarModel::simulate_scan(const Trajectory& traj, std::uint32_t seq, d
       for (int side : {-1, 1}) {
         const int ja = ia + side * cfg.sidelobe_offset_cells;
         if (ja < 0 || ja >= m.n_az) continue;
-        const bool detected = swerling ? streams.detection.uniform() < std::exp(-T / (1.0 + snr)) : snr >= T;
+        const bool detected = swerling ? swerling_detect(streams.detection.uniform(), T, snr) : snr >= T;
         if (!detected) continue;
         RadarDetection d = s.detections[i];
         // Column ja is `side·offset` cells to the right (negative azimuth) of the source.

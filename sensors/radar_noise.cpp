@@ -20,10 +20,17 @@ RadarRngStreams::RadarRngStreams(const Rng& scan)
       clutter(scan.child(kClutter)),
       stamp(scan.child(kStamp)) {}
 
-double angle_sigma_rad(double beamwidth_rad, double k, double snr_linear, double floor_rad) {
-  const double snr = std::max(snr_linear, 1e-12);
-  const double s = beamwidth_rad / (k * std::sqrt(2.0 * snr));
+namespace {
+// 1/(k·√(2·SNR)): the SNR part of the monopulse σ, shared by azimuth and elevation.
+double monopulse_factor(double k, double snr_linear) { return 1.0 / (k * std::sqrt(2.0 * std::max(snr_linear, 1e-12))); }
+double combine_sigma(double beamwidth_rad, double factor, double floor_rad) {
+  const double s = beamwidth_rad * factor;
   return std::sqrt(floor_rad * floor_rad + s * s);
+}
+}  // namespace
+
+double angle_sigma_rad(double beamwidth_rad, double k, double snr_linear, double floor_rad) {
+  return combine_sigma(beamwidth_rad, monopulse_factor(k, snr_linear), floor_rad);
 }
 
 double quantise(double value, double step) { return std::round(value / step) * step; }
@@ -45,8 +52,9 @@ void small_sincos(double a, double& s, double& c) {
     return;
   }
   const double a2 = a * a;
-  s = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0))));
-  c = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0 * (1.0 - a2 / 90.0))));
+  // Horner in the factorial ratios, as multiplications (a division costs ~4 of them).
+  s = a * (1.0 - a2 * (1.0 / 6) * (1.0 - a2 * (1.0 / 20) * (1.0 - a2 * (1.0 / 42) * (1.0 - a2 * (1.0 / 72)))));
+  c = 1.0 - a2 * 0.5 * (1.0 - a2 * (1.0 / 12) * (1.0 - a2 * (1.0 / 30) * (1.0 - a2 * (1.0 / 56) * (1.0 - a2 * (1.0 / 90)))));
 }
 }  // namespace
 
@@ -65,10 +73,9 @@ RadarPoint measure_detection(const RadarDetection& d, const RadarConfig& cfg, Ra
   if (cfg.range_noise) range = std::max(0.0, range + rng.range.normal(0.0, cfg.range_sigma_m));
   double d_az = 0.0, d_el = 0.0;
   if (cfg.angle_noise) {
-    d_az = rng.angle.normal() * angle_sigma_rad(cfg.azimuth_beamwidth_deg * kDeg, cfg.angle_noise_k, d.snr_linear,
-                                                cfg.azimuth_sigma_floor_deg * kDeg);
-    d_el = rng.angle.normal() * angle_sigma_rad(cfg.elevation_beamwidth_deg * kDeg, cfg.angle_noise_k, d.snr_linear,
-                                                cfg.elevation_sigma_floor_deg * kDeg);
+    const double f = monopulse_factor(cfg.angle_noise_k, d.snr_linear);
+    d_az = rng.angle.normal() * combine_sigma(cfg.azimuth_beamwidth_deg * kDeg, f, cfg.azimuth_sigma_floor_deg * kDeg);
+    d_el = rng.angle.normal() * combine_sigma(cfg.elevation_beamwidth_deg * kDeg, f, cfg.elevation_sigma_floor_deg * kDeg);
     az += static_cast<float>(d_az);
     el += static_cast<float>(d_el);
   }
