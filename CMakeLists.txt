@@ -24,12 +24,15 @@ endif()
 include(cmake/RaydarDeps.cmake)
 include(cmake/RaydarModule.cmake)
 
+# The folders are the layers, bottom up; each library links only the layers below it
+# (docs/ARCHITECTURE.md): sim ← worlds, odometry, recording ← sensors, drive ← app.
 add_subdirectory(sim)
 add_subdirectory(worlds)
-add_subdirectory(sensors)
 add_subdirectory(odometry)
-add_subdirectory(sim/drive)
-add_subdirectory(sim/app)
+add_subdirectory(recording)
+add_subdirectory(sensors)
+add_subdirectory(drive)
+add_subdirectory(app)
 
 if(RAYDAR_BUILD_TESTS)
   enable_testing()

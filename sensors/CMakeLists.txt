@@ -1,2 +1,3 @@
-# raydar_sensors: radar (Embree), IMU + AHRS, preview renders (OSMesa). Knows worlds' meshes, not vehicles.
-raydar_module(raydar_sensors ${CMAKE_CURRENT_SOURCE_DIR} raydar_worlds embree TBB::tbb PkgConfig::OSMESA PNG::PNG)
+# raydar_sensors: the 4D radar (Embree rays, cells, detection, noise), the IMU and the AHRS. Knows
+# worlds' meshes and the truth trajectory, not vehicles, recordings or odometry.
+raydar_module(raydar_sensors ${CMAKE_CURRENT_SOURCE_DIR} raydar_worlds embree TBB::tbb)

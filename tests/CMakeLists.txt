@@ -1,23 +1,26 @@
-# One test executable per file: tests/<module>_<unit>.cpp → test_<module>_<unit>, linked with that
-# module's library (module ∈ sim, worlds, sensors, odometry, drive, app). Files named *_e2e_*.cpp
-# are end-to-end tests (label `e2e`, normal build only); all others are unit tests (label `unit`,
-# also run under AddressSanitizer + UBSan).
+# One test executable per file: tests/<module>_<unit>_test.cpp → test_<module>_<unit>, linked with
+# that layer's library (module ∈ sim, worlds, odometry, recording, sensors, drive, app; `app` tests
+# link the CLI too). Files named <module>_e2e_<unit>_test.cpp are end-to-end tests (label `e2e`,
+# normal build only); all others are unit tests (label `unit`, also run under AddressSanitizer +
+# UBSan). Headers shared by several tests live in tests/support/.
 include(GoogleTest)
 
 set(RAYDAR_TEST_LIB_sim raydar_sim)
 set(RAYDAR_TEST_LIB_worlds raydar_worlds)
 set(RAYDAR_TEST_LIB_sensors raydar_sensors)
 set(RAYDAR_TEST_LIB_odometry raydar_odometry)
+set(RAYDAR_TEST_LIB_recording raydar_recording)
 set(RAYDAR_TEST_LIB_drive raydar_drive)
-set(RAYDAR_TEST_LIB_app raydar_app)
+set(RAYDAR_TEST_LIB_app raydar_cli)
 
 file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${test_srcs})
-  get_filename_component(stem ${src} NAME_WE)
-  string(REGEX MATCH "^[a-z]+" module ${stem})
-  if(NOT DEFINED RAYDAR_TEST_LIB_${module})
-    message(FATAL_ERROR "tests/${stem}.cpp: file names start with a module (sim, worlds, sensors, odometry, drive, app)")
+  get_filename_component(file ${src} NAME_WE)
+  string(REGEX MATCH "^[a-z]+" module ${file})
+  if(NOT DEFINED RAYDAR_TEST_LIB_${module} OR NOT file MATCHES "_test$")
+    message(FATAL_ERROR "tests/${file}.cpp: test files are named <module>_<unit>_test.cpp, module one of sim, worlds, odometry, recording, sensors, drive, app")
   endif()
+  string(REGEX REPLACE "_test$" "" stem ${file})
   set(label unit)
   if(stem MATCHES "_e2e_")
     set(label e2e)
@@ -35,7 +38,7 @@ endforeach()
 if(RAYDAR_BUILD_BENCH)
   file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   add_executable(raydar_bench ${bench_srcs})
-  target_link_libraries(raydar_bench PRIVATE raydar_app benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(raydar_bench PRIVATE raydar_cli benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(raydar_bench PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(raydar_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

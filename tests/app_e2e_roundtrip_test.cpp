@@ -3,9 +3,9 @@
 
 #include <filesystem>
 
-#include "app_e2e_support.hpp"
-#include "sim/app/run.hpp"
-#include "sim/app/verbs.hpp"
+#include "tests/support/e2e_runs.hpp"
+#include "app/run.hpp"
+#include "app/cli/verbs.hpp"
 #include "sim/so3.hpp"
 #include "sim/tum.hpp"
 

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "app_e2e_support.hpp"
-#include "sim/app/run.hpp"
+#include "tests/support/e2e_runs.hpp"
+#include "app/run.hpp"
 #include "sim/error.hpp"
 #include "sim/tum.hpp"
 

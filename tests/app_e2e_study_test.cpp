@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "app_e2e_support.hpp"
+#include "tests/support/e2e_runs.hpp"
 
 using namespace raydar;
 using namespace raydar::e2e;

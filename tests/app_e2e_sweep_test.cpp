@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "app_e2e_support.hpp"
+#include "tests/support/e2e_runs.hpp"
 
 namespace fs = std::filesystem;
 

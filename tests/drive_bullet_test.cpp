@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstring>
 
-#include "drive_test_worlds.hpp"
-#include "sim/drive/bullet_vehicle.hpp"
-#include "sim/drive/drive.hpp"
+#include "tests/support/drive_worlds.hpp"
+#include "drive/bullet_vehicle.hpp"
+#include "drive/drive.hpp"
 
 namespace raydar {
 namespace {

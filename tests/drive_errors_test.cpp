@@ -1,8 +1,8 @@
 // Bad input gives clear errors that say what and where, never a car silently driving into a wall.
 #include <gtest/gtest.h>
 
-#include "drive_test_worlds.hpp"
-#include "sim/drive/drive.hpp"
+#include "tests/support/drive_worlds.hpp"
+#include "drive/drive.hpp"
 
 namespace raydar {
 namespace {

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "drive_test_worlds.hpp"
-#include "sim/drive/route_path.hpp"
-#include "sim/drive/speed_profile.hpp"
+#include "tests/support/drive_worlds.hpp"
+#include "drive/route_path.hpp"
+#include "drive/speed_profile.hpp"
 
 namespace raydar {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "sim/drive/vehicle_config.hpp"
+#include "drive/vehicle_config.hpp"
 
 namespace raydar {
 namespace {

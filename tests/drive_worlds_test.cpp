@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-#include "sim/drive/drive.hpp"
+#include "drive/drive.hpp"
 #include "worlds/world_config.hpp"
 
 namespace raydar {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "odometry/ekf.hpp"
-#include "odometry_synthetic.hpp"
+#include "tests/support/odometry_synthetic.hpp"
 
 namespace raydar {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "odometry_synthetic.hpp"
+#include "tests/support/odometry_synthetic.hpp"
 
 namespace raydar {
 namespace {

@@ -5,7 +5,7 @@
 #include "odometry/factors.hpp"
 #include "odometry/keyframe_odometry.hpp"
 #include "odometry/scan_matching_methods.hpp"
-#include "odometry_scan_synthetic.hpp"
+#include "tests/support/scan_synthetic.hpp"
 
 namespace raydar {
 namespace {

@@ -4,7 +4,7 @@
 #include "odometry/icp_odometry.hpp"
 #include "odometry/imu_doppler.hpp"
 #include "odometry/scan_matching_methods.hpp"
-#include "odometry_scan_synthetic.hpp"
+#include "tests/support/scan_synthetic.hpp"
 
 namespace raydar {
 namespace {

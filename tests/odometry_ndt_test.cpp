@@ -3,7 +3,7 @@
 
 #include "odometry/keyframe_odometry.hpp"
 #include "odometry/scan_matching_methods.hpp"
-#include "odometry_scan_synthetic.hpp"
+#include "tests/support/scan_synthetic.hpp"
 
 namespace raydar {
 namespace {

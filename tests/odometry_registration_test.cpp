@@ -12,7 +12,7 @@
 #include "odometry/preprocess.hpp"
 #include "odometry/registration.hpp"
 #include "odometry/voxel_map.hpp"
-#include "odometry_scan_synthetic.hpp"
+#include "tests/support/scan_synthetic.hpp"
 #include "sim/so3.hpp"
 
 namespace raydar {

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "sim/app/dataset_reader.hpp"
-#include "sim/app/dataset_writer.hpp"
-#include "sim/app/field_profiles.hpp"
-#include "sim/app/ply_cloud.hpp"
+#include "recording/dataset_reader.hpp"
+#include "recording/dataset_writer.hpp"
+#include "recording/field_profiles.hpp"
+#include "recording/ply_cloud.hpp"
 #include "sim/error.hpp"
 #include "sim/rng.hpp"
 

@@ -6,8 +6,8 @@
 #include <map>
 #include <memory>
 
-#include "sim/drive/bullet_vehicle.hpp"
-#include "sim/drive/drive.hpp"
+#include "drive/bullet_vehicle.hpp"
+#include "drive/drive.hpp"
 #include "worlds/world_config.hpp"
 
 namespace raydar {

@@ -2,7 +2,7 @@
 // study reports 10 ms for REVE) and the EKF's IMU-rate cost.
 #include <benchmark/benchmark.h>
 
-#include "../odometry_synthetic.hpp"
+#include "tests/support/odometry_synthetic.hpp"
 #include "odometry/ego_velocity.hpp"
 #include "odometry/ekf.hpp"
 

@@ -2,7 +2,7 @@
 // 300 s mine-like drive (counter `sim_s_per_wall_s`; DESIGN.md asks for thousands).
 #include <benchmark/benchmark.h>
 
-#include "../sensors_imu_support.hpp"
+#include "tests/support/imu_drives.hpp"
 #include "sensors/imu.hpp"
 #include "sim/config.hpp"
 

@@ -7,7 +7,7 @@
 #include <chrono>
 #include <memory>
 
-#include "../radar_test_worlds.hpp"
+#include "tests/support/radar_worlds.hpp"
 #include "sensors/embree_scene.hpp"
 #include "sensors/radar.hpp"
 #include "sensors/radar_config.hpp"

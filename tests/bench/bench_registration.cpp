@@ -6,7 +6,7 @@
 
 #include <memory>
 
-#include "../odometry_scan_synthetic.hpp"
+#include "tests/support/scan_synthetic.hpp"
 #include "odometry/covariance.hpp"
 #include "odometry/kdtree.hpp"
 #include "odometry/preprocess.hpp"

@@ -1,0 +1,41 @@
+#include "app/scenario.hpp"
+
+#include <algorithm>
+
+namespace raydar {
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Scenario s{Config::load_file(path, overrides)};
+  const ConfigNode root = s.config.root();
+  s.name = root.get<std::string>("name", "");
+  if (s.name.empty()) root.fail("name", "required: a name for the scenario");
+  s.seed = root.get<std::uint64_t>("seed", 1);
+  s.world = root.section("world");
+  s.vehicle = parse_vehicle_config(root.section_with_preset("vehicle", "vehicle", "pickup"));
+  s.radar = parse_radar_config(root.section_with_preset("radar", "radar", "hugin_a3"));
+  s.imu = parse_imu_config(root.section_with_preset("imu", "imu", "xsens_mti30"));
+  s.methods = root.get<std::vector<std::string>>("methods", all_method_ids());
+  for (const auto& m : s.methods) {
+    if (std::find(all_method_ids().begin(), all_method_ids().end(), m) == all_method_ids().end()) {
+      std::string allowed;
+      for (const auto& a : all_method_ids()) allowed += (allowed.empty() ? "" : ", ") + a;
+      root.fail("methods", "unknown method '" + m + "' (allowed: " + allowed + ")");
+    }
+    if (std::count(s.methods.begin(), s.methods.end(), m) > 1) root.fail("methods", "method '" + m + "' listed twice");
+  }
+  s.odometry = root.section("odometry");
+  for (const auto& k : s.odometry.keys())
+    if (std::find(all_method_ids().begin(), all_method_ids().end(), k) == all_method_ids().end())
+      s.odometry.fail(k, "not a method id (each method's parameters sit under odometry.<method id>)");
+  const ConfigNode ex = root.section("export");
+  s.dataset.files = ex.get<bool>("files", false);
+  s.dataset.bag = ex.get<bool>("bag", false);
+  s.dataset.profile = ex.get_enum("profile", "raydar", {"raydar", "reve", "hugin", "4dradarslam"});
+  s.export_enabled = s.dataset.files || s.dataset.bag;
+  const ConfigNode sim = root.section("sim");
+  s.truth_rate_hz = sim.get_in("truth_rate_hz", 100.0, 1.0, 10000.0);
+  s.window_s = sim.get_in("window_s", 2.0, 0.1, 60.0);
+  return s;
+}
+
+}  // namespace raydar

@@ -1,0 +1,167 @@
+#include "app/suite.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "odometry/methods.hpp"
+#include "odometry/metrics.hpp"
+#include "odometry/nees.hpp"
+#include "app/json_stats.hpp"
+#include "sim/tum.hpp"
+
+namespace raydar {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+nlohmann::ordered_json rpe_json(const metrics::RpeResult& r) {
+  return {{"trans_pct", to_json(r.trans_pct)}, {"rot_deg", to_json(r.rot_deg)}};
+}
+}  // namespace
+
+OdometrySuite::OdometrySuite(const std::vector<std::string>& selected, const ConfigNode& odometry, std::uint64_t seed) {
+  for (const auto& id : all_method_ids()) {
+    auto m = make_method(id, odometry.section(id), seed);
+    if (std::find(selected.begin(), selected.end(), id) != selected.end()) runs_.push_back(Run{id, std::move(m), {}, 0.0, 0});
+  }
+}
+
+void OdometrySuite::set_calibration(const Calibration& calib) {
+  for (auto& r : runs_) r.method->set_calibration(calib);
+}
+
+void OdometrySuite::feed(const std::vector<StreamEvent>& events) {
+  tbb::parallel_for(std::size_t(0), runs_.size(), [&](std::size_t i) {
+    Run& m = runs_[i];
+    const auto t0 = Clock::now();
+    for (const StreamEvent& e : events) {
+      if (e.imu) {
+        m.method->add_imu(*e.imu);
+      } else {
+        if (auto est = m.method->add_radar(*e.scan)) m.estimates.push_back(*est);
+        ++m.scans;
+      }
+    }
+    m.busy_s += std::chrono::duration<double>(Clock::now() - t0).count();
+  });
+}
+
+void OdometrySuite::write_estimates(const std::filesystem::path& dir) const {
+  std::filesystem::create_directories(dir);
+  for (const auto& m : runs_) {
+    // TUM needs increasing stamps: a filter that fuses several late scans at one IMU time claims
+    // one pose for them, kept once (the same rule evaluate_one() applies).
+    PoseTrajectory est;
+    for (const auto& e : m.estimates)
+      if (est.empty() || e.t > est.back().t) est.push_back({e.t, e.p_W, e.q_W_B});
+    write_tum((dir / (m.id + ".tum")).string(), est);
+  }
+}
+
+nlohmann::ordered_json OdometrySuite::busy_seconds() const {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& m : runs_) j[m.id] = m.busy_s;
+  return j;
+}
+
+nlohmann::ordered_json OdometrySuite::evaluate(const Trajectory* truth) const {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& m : runs_) j[m.id] = evaluate_one(m, truth);
+  return j;
+}
+
+std::vector<double> truth_distance_at(const Trajectory& truth, const std::vector<double>& times) {
+  std::vector<double> out(times.size(), 0.0);
+  double dist = 0.0;
+  double t = truth.t_begin();
+  Vec3 p = truth.pose(t).p_W;
+  const double step = 0.05;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double target = std::clamp(times[i], truth.t_begin(), truth.t_end());
+    while (t < target) {
+      const double tn = std::min(target, t + step);
+      const Vec3 pn = truth.pose(tn).p_W;
+      dist += (pn - p).norm();
+      p = pn;
+      t = tn;
+    }
+    out[i] = dist;
+  }
+  return out;
+}
+
+nlohmann::ordered_json OdometrySuite::evaluate_one(const Run& m, const Trajectory* truth) const {
+  nlohmann::ordered_json j;
+  const double runtime = m.scans ? 1000.0 * m.busy_s / double(m.scans) : 0.0;
+  PoseTrajectory est, ref;
+  std::vector<double> times;
+  bool finite = true;
+  for (const auto& e : m.estimates) {
+    StampedPose p{e.t, e.p_W, e.q_W_B};
+    if (!p.p_W.allFinite() || !p.q_W_B.coeffs().allFinite()) {
+      finite = false;
+      continue;
+    }
+    if (!est.empty() && !(p.t > est.back().t)) continue;  // keep stamps increasing
+    est.push_back(p);
+    if (truth) ref.push_back(truth->pose(std::clamp(e.t, truth->t_begin(), truth->t_end())));
+    times.push_back(e.t);
+  }
+  if (!truth || est.size() < 2) {
+    for (const char* k : {"final_drift_pct", "ape_trans_m", "rpe_1m", "rpe_10m", "kitti", "nees"}) j[k] = nullptr;
+    j["runtime_ms_per_scan"] = runtime;
+    j["diverged"] = truth ? true : m.method->diverged();
+    return j;
+  }
+  PoseTrajectory aligned = est;
+  metrics::align_trajectory(metrics::Align::Origin, ref, aligned);
+  const metrics::ApeResult ape = metrics::ape(ref, aligned);
+  const auto pairs1 = metrics::rpe_pairs(ref, 1.0, metrics::DeltaUnit::Meters, false, 0.1);
+  const auto pairs10 = metrics::rpe_pairs(ref, 10.0, metrics::DeltaUnit::Meters, false, 0.1);
+  // Divergence (docs/RUN.md): the method says so, a pose is not finite, or the origin-aligned
+  // position error exceeds 5 m + 10 % of the distance travelled at any scan.
+  const std::vector<double> dist = truth_distance_at(*truth, times);
+  bool diverged = !finite || m.method->diverged();
+  for (std::size_t i = 0; i < ape.trans_m_per_pose.size() && !diverged; ++i)
+    if (ape.trans_m_per_pose[i] > 5.0 + 0.10 * dist[i]) diverged = true;
+
+  j["final_drift_pct"] = metrics::final_drift_pct(ref, est);
+  j["ape_trans_m"] = to_json(ape.trans_m);
+  j["rpe_1m"] = rpe_json(metrics::rpe(ref, est, pairs1));
+  j["rpe_10m"] = rpe_json(metrics::rpe(ref, est, pairs10));
+  j["kitti"] = to_json(metrics::kitti(ref, est));
+  j["nees"] = nullptr;
+  if (m.method->has_covariance()) {
+    // A method's world frame is its own (its start pose); NEES needs the estimate in W, so each
+    // estimate (and its covariance) is moved by the same origin alignment as the APE's.
+    const Iso3 T_align = ref.front().T_W_B() * est.front().T_W_B().inverse();
+    const Mat3 R = T_align.linear();
+    Eigen::Matrix<double, 9, 9> Rb = Eigen::Matrix<double, 9, 9>::Zero();
+    for (int b = 0; b < 3; ++b) Rb.block<3, 3>(3 * b, 3 * b) = R;
+    double sum = 0;
+    std::size_t n = 0;
+    for (const auto& e_in : m.estimates) {
+      if (!e_in.has_covariance) continue;
+      OdometryEstimate e = e_in;
+      e.p_W = T_align * e_in.p_W;
+      e.v_W = R * e_in.v_W;
+      e.q_W_B = Quat(R) * e_in.q_W_B;
+      e.P = Rb * e_in.P * Rb.transpose();
+      const TrajectoryState s = truth->state(std::clamp(e.t, truth->t_begin(), truth->t_end()));
+      const double v = nees(e, s.p_W, s.v_W, s.q_W_B);
+      if (std::isfinite(v)) {
+        sum += v;
+        ++n;
+      }
+    }
+    if (n) j["nees"] = {{"mean", sum / double(n)}, {"dof", 9}};
+  }
+  j["runtime_ms_per_scan"] = runtime;
+  j["diverged"] = diverged;
+  return j;
+}
+
+}  // namespace raydar

@@ -1,0 +1,311 @@
+#include "recording/bag_reader.hpp"
+
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "recording/dataset_time.hpp"
+#include "recording/ros_messages.hpp"
+#include "recording/rosbag_include.hpp"
+#include "recording/field_profiles.hpp"
+#include "sim/error.hpp"
+
+namespace raydar {
+
+bool is_ros1_bag(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[13] = {};
+  return in.read(magic, sizeof magic) && std::memcmp(magic, "#ROSBAG V2.0\n", sizeof magic) == 0;
+}
+
+#if RAYDAR_HAVE_ROSBAG
+
+namespace {
+
+std::string strip_slash(std::string frame) {
+  while (!frame.empty() && frame.front() == '/') frame.erase(0, 1);
+  return frame;
+}
+
+Iso3 to_iso(const rosmsg::Transform& t) {
+  return make_iso(Quat(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z),
+                  Vec3(t.translation.x, t.translation.y, t.translation.z));
+}
+
+// Deserialises a message into `msg` through `buffer`, so that msg's vectors keep their capacity
+// (instantiate<T>() would allocate a fresh message per scan).
+template <class M>
+void deserialize_into(const rosbag::MessageInstance& m, std::vector<std::uint8_t>& buffer, M& msg) {
+  buffer.resize(m.size());
+  ros::serialization::OStream out(buffer.data(), static_cast<std::uint32_t>(buffer.size()));
+  m.write(out);
+  ros::serialization::IStream in(buffer.data(), static_cast<std::uint32_t>(buffer.size()));
+  ros::serialization::deserialize(in, msg);
+}
+
+// One topic's messages in record-time order.
+struct TopicStream {
+  std::unique_ptr<rosbag::View> view;
+  rosbag::View::iterator it;
+  bool at_end() const { return it == view->end(); }
+};
+
+class BagSource final : public MergedSource {
+ public:
+  BagSource(std::filesystem::path path, const SourceOptions& options) : path_(std::move(path)), options_(options) {
+    profile_ = with_field_names(field_profile(options.profile), options.field_names);
+    try {
+      bag_.open(path_.string(), rosbag::bagmode::Read);
+    } catch (const rosbag::BagException& e) {
+      throw DataError(name() + ": cannot open ROS1 bag: " + e.what());
+    }
+    try {
+      setup();
+    } catch (const rosbag::BagException& e) {
+      throw DataError(name() + ": " + e.what());
+    }
+  }
+
+  const Calibration& calibration() const override { return calibration_; }
+  std::string describe() const override { return "ROS1 bag " + path_.string(); }
+
+  PoseTrajectory ground_truth() const override {
+    PoseTrajectory poses;
+    if (!topics_.count(options_.odom_topic)) return poses;
+    try {
+      rosbag::Bag bag(path_.string(), rosbag::bagmode::Read);
+      rosbag::View view(bag, rosbag::TopicQuery(options_.odom_topic));
+      for (const rosbag::MessageInstance& m : view) {
+        auto o = m.instantiate<rosmsg::Odometry>();
+        if (!o) throw DataError(name() + ": topic " + options_.odom_topic + " is " + m.getDataType() + ", not nav_msgs/Odometry");
+        const auto& p = o->pose.pose;
+        poses.push_back(StampedPose{time_of(o->header.stamp), Vec3(p.position.x, p.position.y, p.position.z),
+                                    Quat(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z).normalized()});
+      }
+    } catch (const rosbag::BagException& e) {
+      throw DataError(name() + ": reading " + options_.odom_topic + ": " + e.what());
+    }
+    return poses;
+  }
+
+ protected:
+  bool read_imu(ImuSample& s) override {
+    if (!imu_.view || imu_.at_end()) return false;
+    const rosbag::MessageInstance& m = *imu_.it;
+    deserialize_into(m, buffer_, imu_msg_);
+    s.stamp = time_of(imu_msg_.header.stamp);
+    s.t_meas = s.stamp;
+    s.arrival = time_of(m.getTime());
+    const auto& g = imu_msg_.angular_velocity;
+    const auto& a = imu_msg_.linear_acceleration;
+    const auto& q = imu_msg_.orientation;
+    s.gyro_rps = Vec3(g.x, g.y, g.z);
+    s.accel_mps2 = Vec3(a.x, a.y, a.z);
+    // sensor_msgs/Imu: orientation_covariance[0] = −1 means "no orientation"; a zero quaternion too.
+    s.has_orientation = imu_msg_.orientation_covariance[0] != -1.0 && (q.x != 0 || q.y != 0 || q.z != 0 || q.w != 0);
+    s.q_N_S = s.has_orientation ? Quat(q.w, q.x, q.y, q.z) : Quat::Identity();
+    ++imu_.it;
+    return true;
+  }
+
+  bool read_scan(RadarScan& scan) override {
+    if (radar_.at_end()) return false;
+    const rosbag::MessageInstance& m = *radar_.it;
+    deserialize_into(m, buffer_, cloud_msg_);
+    layout_.fields.resize(cloud_msg_.fields.size());
+    for (std::size_t i = 0; i < cloud_msg_.fields.size(); ++i) {
+      layout_.fields[i].name.assign(cloud_msg_.fields[i].name.data(), cloud_msg_.fields[i].name.size());
+      layout_.fields[i].offset = cloud_msg_.fields[i].offset;
+      layout_.fields[i].datatype = cloud_msg_.fields[i].datatype;
+    }
+    layout_.point_step = cloud_msg_.point_step;
+    layout_.row_step = cloud_msg_.row_step;
+    layout_.width = cloud_msg_.width;
+    layout_.height = cloud_msg_.height;
+    layout_.is_bigendian = cloud_msg_.is_bigendian;
+    if (!decoder_ || !decoder_->matches(layout_))
+      decoder_ = std::make_unique<CloudDecoder>(profile_, layout_, name() + ": " + options_.radar_topic);
+    decoder_->decode(layout_, std::span<const std::uint8_t>(cloud_msg_.data.data(), cloud_msg_.data.size()), scan.points);
+    scan.truth.clear();
+    scan.seq = cloud_msg_.header.seq;
+    scan.stamp = time_of(cloud_msg_.header.stamp);
+    scan.t_meas = scan.stamp;
+    scan.arrival = time_of(m.getTime());
+    ++radar_.it;
+    return true;
+  }
+
+ private:
+  std::string name() const { return path_.string(); }
+
+  double time_of(const ros::Time& t) const {
+    return from_ns((static_cast<std::int64_t>(t.sec) - origin_sec_) * 1'000'000'000 + static_cast<std::int64_t>(t.nsec));
+  }
+
+  std::string topic_list() const {
+    std::string s;
+    for (const auto& [topic, type] : topics_) s += (s.empty() ? "" : ", ") + topic + " (" + type + ")";
+    return s.empty() ? "none" : s;
+  }
+
+  void require_topic(const std::string& topic, const std::string& type, const char* option) const {
+    auto it = topics_.find(topic);
+    if (it == topics_.end())
+      throw DataError(name() + ": no topic " + topic + " (set " + option + "); topics in the bag: " + topic_list());
+    if (it->second != type)
+      throw DataError(name() + ": topic " + topic + " is " + it->second + ", expected " + type);
+  }
+
+  void setup() {
+    rosbag::View all(bag_);
+    const ConnectionHeaderOrigin found = scan_connections(all);
+    require_topic(options_.radar_topic, "sensor_msgs/PointCloud2", "radar_topic");
+    if (!options_.imu_topic.empty()) require_topic(options_.imu_topic, "sensor_msgs/Imu", "imu_topic");
+
+    if (options_.time_origin_sec)
+      origin_sec_ = *options_.time_origin_sec;
+    else if (found.present)
+      origin_sec_ = found.sec;
+    else
+      origin_sec_ = all.size() ? static_cast<std::int64_t>(all.getBeginTime().sec) : 0;
+
+    radar_.view = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(options_.radar_topic));
+    radar_.it = radar_.view->begin();
+    if (!options_.imu_topic.empty()) {
+      imu_.view = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(options_.imu_topic));
+      imu_.it = imu_.view->begin();
+    }
+    calibration_ = calibration_from_tf(options_.calibration_file ? read_partial_calibration_yaml(*options_.calibration_file)
+                                                                    : PartialCalibration{});
+  }
+
+  struct ConnectionHeaderOrigin {
+    bool present = false;
+    std::int64_t sec = 0;
+  };
+  ConnectionHeaderOrigin scan_connections(rosbag::View& all) {
+    ConnectionHeaderOrigin origin;
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+      topics_[c->topic] = c->datatype;
+      if (c->topic == options_.radar_topic && c->header) {
+        auto it = c->header->find("raydar_time_origin_sec");
+        if (it != c->header->end()) {
+          origin.present = true;
+          origin.sec = std::stoll(it->second);
+        }
+      }
+    }
+    return origin;
+  }
+
+  // The first message's header.frame_id on `topic`.
+  template <class M>
+  std::string first_frame(const std::string& topic) {
+    rosbag::View v(bag_, rosbag::TopicQuery(topic));
+    for (const rosbag::MessageInstance& m : v) {
+      M msg;
+      deserialize_into(m, buffer_, msg);
+      return strip_slash(rosmsg::str(msg.header.frame_id));
+    }
+    return {};
+  }
+
+  // Extrinsics the file does not give come from tf.
+  Calibration calibration_from_tf(const PartialCalibration& given) {
+    const std::string base = strip_slash(options_.base_frame);
+    std::string radar;
+    if (!given.T_B_radar)
+      radar = options_.radar_frame.empty() ? first_frame<rosmsg::PointCloud2>(options_.radar_topic) : strip_slash(options_.radar_frame);
+    std::string imu;
+    if (!options_.imu_topic.empty() && !given.T_B_imu)
+      imu = options_.imu_frame.empty() ? first_frame<rosmsg::Imu>(options_.imu_topic) : strip_slash(options_.imu_frame);
+
+    // child → (parent, T_parent_child), first sample of each edge.
+    std::map<std::string, std::pair<std::string, Iso3>> edges;
+    auto chain = [&](const std::string& frame, std::string& root) {
+      Iso3 T = Iso3::Identity();  // T_root_frame
+      std::string f = frame;
+      std::set<std::string> seen;
+      for (auto it = edges.find(f); it != edges.end() && seen.insert(f).second; it = edges.find(f)) {
+        T = it->second.second * T;
+        f = it->second.first;
+      }
+      root = f;
+      return T;
+    };
+    auto resolve = [&](const std::string& frame, Iso3& T_base_frame) {
+      if (frame == base) {
+        T_base_frame = Iso3::Identity();
+        return true;
+      }
+      std::string root_f, root_b;
+      const Iso3 T_root_frame = chain(frame, root_f), T_root_base = chain(base, root_b);
+      if (root_f != root_b) return false;
+      T_base_frame = T_root_base.inverse() * T_root_frame;
+      return true;
+    };
+    std::vector<std::string> tf_topics;
+    for (const auto& t : options_.tf_topics)
+      if (topics_.count(t)) tf_topics.push_back(t);
+    Calibration c;
+    auto done = [&] { return (given.T_B_radar || resolve(radar, c.T_B_radar)) && (imu.empty() || resolve(imu, c.T_B_imu)); };
+    if (!tf_topics.empty() && !done()) {
+      rosbag::View v(bag_, rosbag::TopicQuery(tf_topics));
+      for (const rosbag::MessageInstance& m : v) {
+        auto tf = m.instantiate<rosmsg::TFMessage>();
+        if (!tf) throw DataError(name() + ": topic " + m.getTopic() + " is " + m.getDataType() + ", not tf2_msgs/TFMessage");
+        for (const auto& ts : tf->transforms)
+          edges.try_emplace(strip_slash(rosmsg::str(ts.child_frame_id)), strip_slash(rosmsg::str(ts.header.frame_id)), to_iso(ts.transform));
+        if (done()) break;
+      }
+    }
+    for (const auto& [frame, T, what] : {std::tuple{radar, &c.T_B_radar, "radar"}, std::tuple{imu, &c.T_B_imu, "IMU"}}) {
+      if (what == std::string("IMU") ? (given.T_B_imu || imu.empty()) : given.T_B_radar.has_value()) continue;
+      if (frame.empty())
+        throw DataError(name() + ": the " + what + " messages have an empty header.frame_id; set SourceOptions::" +
+                        (what == std::string("IMU") ? "imu_frame" : "radar_frame") + " or a calibration file");
+      if (!resolve(frame, *T))
+        throw DataError(name() + ": no transform " + base + " → " + frame + " (" + what + ") on " +
+                        (tf_topics.empty() ? std::string("any tf topic (none in the bag)") : tf_topics.front() +
+                                                 (tf_topics.size() > 1 ? " or " + tf_topics.back() : "")) +
+                        "; pass a calibration file (calibration.yaml format)");
+    }
+    if (given.T_B_radar) c.T_B_radar = *given.T_B_radar;
+    if (given.T_B_imu) c.T_B_imu = *given.T_B_imu;
+    else if (imu.empty()) c.T_B_imu = Iso3::Identity();
+    return c;
+  }
+
+  std::filesystem::path path_;
+  SourceOptions options_;
+  FieldProfile profile_;
+  rosbag::Bag bag_;
+  std::map<std::string, std::string> topics_;  // topic → datatype
+  std::int64_t origin_sec_ = 0;
+  Calibration calibration_;
+  TopicStream radar_, imu_;
+  std::vector<std::uint8_t> buffer_;
+  rosmsg::PointCloud2 cloud_msg_;
+  rosmsg::Imu imu_msg_;
+  CloudLayout layout_;
+  std::unique_ptr<CloudDecoder> decoder_;
+};
+
+}  // namespace
+
+std::unique_ptr<MeasurementSource> open_bag_source(const std::filesystem::path& path, const SourceOptions& options) {
+  if (!is_ros1_bag(path)) throw DataError(path.string() + ": not a ROS1 bag (no '#ROSBAG V2.0' header)");
+  return std::make_unique<BagSource>(path, options);
+}
+
+#else  // RAYDAR_HAVE_ROSBAG
+
+std::unique_ptr<MeasurementSource> open_bag_source(const std::filesystem::path& path, const SourceOptions&) {
+  throw DataError(path.string() + ": " + kNoRosbagSupport);
+}
+
+#endif  // RAYDAR_HAVE_ROSBAG
+
+}  // namespace raydar

@@ -1,3 +1,0 @@
-#include "sim/app/verbs.hpp"
-
-int main(int argc, char** argv) { return raydar::cli::run(argc, argv); }
