@@ -6,7 +6,6 @@
 namespace raydar {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Vec3 read_vec3(const ConfigNode& n, std::string_view key, const Vec3& fallback, double lo, double hi) {
   const std::vector<double> v = n.get<std::vector<double>>(key, {fallback.x(), fallback.y(), fallback.z()});

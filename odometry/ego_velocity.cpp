@@ -8,7 +8,6 @@
 namespace raydar {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Valid detections as contiguous arrays: unit direction r̂ and observation y = −v_d·scale, so
 // that the static-world model reads r̂ᵀ v_R = y (reference §1.2 step 5). Scratch buffers are

@@ -8,7 +8,6 @@
 namespace raydar {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kP = 0, kV = 3, kTh = 6, kBa = 9, kBg = 12;  // error-state blocks
 
 using so3::hat;
@@ -52,7 +51,7 @@ const char* to_string(EkfTiming t) {
 
 double chi2_3dof_quantile(double p) {
   // CDF of χ²(3): erf(√(x/2)) − √(2x/π) e^{−x/2}; bisection is plenty for a one-off gate.
-  auto cdf = [](double x) { return std::erf(std::sqrt(0.5 * x)) - std::sqrt(2.0 * x / 3.14159265358979323846) * std::exp(-0.5 * x); };
+  auto cdf = [](double x) { return std::erf(std::sqrt(0.5 * x)) - std::sqrt(2.0 * x / kPi) * std::exp(-0.5 * x); };
   double lo = 0.0, hi = 400.0;
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);

@@ -9,7 +9,6 @@
 namespace raydar {
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 
 void parse_preprocess(const ConfigNode& n, PreprocessConfig& p) {
   p.min_range_m = n.get_in("min_range_m", p.min_range_m, 0.0, 1e4);

@@ -8,7 +8,6 @@
 namespace raydar {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kHour = 3600.0;
 constexpr double kBig = 1e9;  // "any non-negative value"
 

@@ -13,7 +13,6 @@ namespace raydar {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr std::uint16_t kNoMaterial = 0xFFFF;
 
 struct MaterialProps {

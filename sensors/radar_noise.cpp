@@ -7,7 +7,6 @@
 namespace raydar {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 enum StreamId : std::uint64_t { kDetection = 1, kRange, kAngle, kDoppler, kSnr, kClutter, kStamp };
 }  // namespace
 

@@ -3,6 +3,7 @@
 // T_A_B for "pose of frame B expressed in frame A" (maps B coordinates into A).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <numbers>
 #include <vector>
 
 namespace raydar {
@@ -11,6 +12,10 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using Quat = Eigen::Quaterniond;
 using Iso3 = Eigen::Isometry3d;
+
+// π and one degree in radians: the one angle constant (config keys in degrees end in _deg).
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kDeg = kPi / 180.0;
 
 // Standard gravity in the world frame W (x east, y north, z up).
 inline constexpr double kGravity = 9.80665;

@@ -204,7 +204,7 @@ TEST(EgoVelocity, CollinearDirectionsAreIllConditioned) {
 TEST(EgoVelocity, GatesMeasureAzimuthFromTheRealBoresight) {
   RadarScan scan;
   auto add = [&](double az_deg, double el_deg, double r, float snr) {
-    const double az = az_deg * synth::kPi / 180, el = el_deg * synth::kPi / 180;
+    const double az = az_deg * kPi / 180, el = el_deg * kPi / 180;
     RadarPoint p;
     p.x = static_cast<float>(r * std::cos(el) * std::cos(az));
     p.y = static_cast<float>(r * std::cos(el) * std::sin(az));

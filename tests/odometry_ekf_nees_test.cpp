@@ -42,7 +42,7 @@ NeesRun run_nees(EkfConfig cfg, double latency_s, double bump_m) {
   const Calibration c = synth::default_calibration();
   Rng rng(51);
   synth::ImuSpec is;
-  is.gyro_density = 0.03 * synth::kPi / 180.0;
+  is.gyro_density = 0.03 * kPi / 180.0;
   is.accel_density = 60e-6 * kGravity;
   is.gyro_bias = Vec3(2e-4, -1.5e-4, 3e-4);
   is.accel_bias = Vec3(0.01, -0.01, 0.005);

@@ -29,7 +29,7 @@ Stream make_stream(bool noisy, double latency_s, double bump_m = 0.08, std::uint
   rs.points = 300;
   rs.latency_s = latency_s;
   if (noisy) {
-    is.gyro_density = 0.03 * synth::kPi / 180.0;  // Xsens MTi-30
+    is.gyro_density = 0.03 * kPi / 180.0;  // Xsens MTi-30
     is.accel_density = 60e-6 * kGravity;
     is.gyro_bias = Vec3(2e-4, -1.5e-4, 3e-4);
     is.accel_bias = Vec3(0.01, -0.01, 0.005);

@@ -18,7 +18,6 @@
 namespace raydar {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 Iso3 pose(double x, double y, double z, double roll_deg, double pitch_deg, double yaw_deg) {
   const Quat q = Eigen::AngleAxisd(yaw_deg * kDeg, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch_deg * kDeg, Vec3::UnitY()) *

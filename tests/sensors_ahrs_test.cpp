@@ -14,7 +14,6 @@
 namespace raydar {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 ImuConfig preset_config(const std::string& name) {
   const Config cfg = Config::from_string("imu: {preset: " + name + "}", "test.yaml");

@@ -12,7 +12,6 @@
 namespace raydar {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 ImuConfig parse(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
   const Config cfg = Config::from_string(yaml, "scenario.yaml", overrides);

@@ -21,7 +21,6 @@ using namespace raydar::radar_test;
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Hugin geometry and power, every random effect off and deterministic detection, so that two runs
 // differing in one noise switch report the same detections in the same order.

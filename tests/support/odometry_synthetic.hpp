@@ -21,7 +21,6 @@
 
 namespace raydar::synth {
 
-inline constexpr double kPi = 3.14159265358979323846;
 
 // A drive: standstill, smooth speed-up, cruise with weaving heading and bumps, slow-down,
 // standstill. Heading, bumps and roll are functions of the distance travelled s, so the vehicle
