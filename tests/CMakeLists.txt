@@ -42,3 +42,9 @@ if(RAYDAR_BUILD_BENCH)
   target_compile_definitions(raydar_bench PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(raydar_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
+
+# The folders are the layers: no source file includes a layer above its own (docs/ARCHITECTURE.md).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layers.NoSourceIncludesALayerAboveItsOwn
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Layers.NoSourceIncludesALayerAboveItsOwn PROPERTIES LABELS unit)
