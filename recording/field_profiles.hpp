@@ -3,7 +3,7 @@
 // the codec between RadarPoint and a PointCloud2 byte layout (ROS-free, so it is testable alone).
 //
 //   profile       PointCloud2 fields (float32, in this order)                 for
-//   raydar        x y z doppler snr_db power range azimuth elevation          DESIGN.md, this project
+//   raydar        x y z doppler snr_db power range azimuth elevation          this project (docs/CONVENTIONS.md)
 //   reve          x y z snr_db v_doppler_mps noise_db range                   reve / ekf_rio ("rio" format)
 //   hugin         x y z range elevation azimuth power doppler                 the study's Hugin bags, Kubelka's fork
 //   4dradarslam   x y z intensity doppler                                     4DRadarSLAM (intensity = power)

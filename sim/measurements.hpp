@@ -1,5 +1,5 @@
 #pragma once
-// The measurement stream: exactly what a recorded ROS bag gives (DESIGN.md rule 2). Odometry reads
+// The measurement stream: exactly what a recorded ROS bag gives (docs/ARCHITECTURE.md). Odometry reads
 // these types and nothing else. The truth side channel rides along for tests and datasets only.
 #include <cstdint>
 #include <string>

@@ -116,7 +116,7 @@ TEST(Ekf, RadarVelocityJacobianMatchesFiniteDifferences) {
                        predict_radar_velocity(perturbed(x, -d), gyro, T_S_R, true).v_R) / (2 * h);
       EXPECT_LT((fd - p.H.col(k)).norm(), 1e-7) << "state " << k;
     }
-    // The gyro-bias block is +R_R_S [t_S_R]× (ekf-rio's sign is the opposite, reference §2.3).
+    // The gyro-bias block is +R_R_S [t_S_R]× (ekf-rio's updateRadarEgoVelocity has the opposite sign).
     EXPECT_LT((p.H.block<3, 3>(0, 12) - T_S_R.linear().transpose() * so3::hat(T_S_R.translation())).norm(), 1e-12);
   }
 }

@@ -124,7 +124,7 @@ TEST(RadarNoise, AngleResidualsFollowTheSnrDependentSigmaAndElevationIsNoisier) 
   ASSERT_GT(az.n, 20000u);
   EXPECT_NEAR(az.std, 1.0, 0.05);
   EXPECT_NEAR(el.std, 1.0, 0.05);
-  // Elevation is noisier than azimuth at every SNR (1.7° against 1.25° beams, sim_peers §1.9), so
+  // Elevation is noisier than azimuth at every SNR (1.7° against 1.25° beams, docs/RADAR.md §4), so
   // the median absolute residual is too. Medians, not σ: the few detections near the −60 dB
   // threshold have σ of radians and would decide a raw σ on their own.
   std::vector<double> abs_az, abs_el;

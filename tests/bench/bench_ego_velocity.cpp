@@ -1,4 +1,4 @@
-// Ego-velocity on a Hugin-sized scan (DESIGN.md budget: ≤ 1 ms for 10 000 points on one core; the
+// Ego-velocity on a Hugin-sized scan (budget, docs/ARCHITECTURE.md: ≤ 1 ms for 10 000 points on one core; the
 // study reports 10 ms for REVE) and the EKF's IMU-rate cost.
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 // IMU benchmarks: simulated seconds per wall second for the raw IMU with each AHRS mode, on a
-// 300 s mine-like drive (counter `sim_s_per_wall_s`; DESIGN.md asks for thousands).
+// 300 s mine-like drive (counter `sim_s_per_wall_s`; docs/ARCHITECTURE.md's budget: thousands).
 #include <benchmark/benchmark.h>
 
 #include "tests/support/imu_drives.hpp"

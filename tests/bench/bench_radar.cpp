@@ -1,4 +1,4 @@
-// Radar speed (DESIGN.md budgets): a hugin_a3 scan in the default mine world on one core, raw
+// Radar speed (budgets: docs/ARCHITECTURE.md): a hugin_a3 scan in the default mine world on one core, raw
 // Embree on exactly the same primary rays, their ratio, and scans in parallel over TBB.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -113,7 +113,7 @@ BENCHMARK(BM_RawEmbree_HuginRays)->Unit(benchmark::kMillisecond);
 // All three on the same poses in one loop: raw Embree on the scan's primary rays, the model's ray
 // stage alone (RadarModel::trace_rays: the same primary rays plus ghost bounces, with the hit
 // records) and the whole scan. ray_stage_over_raw is the model's ray cost against raw Embree
-// (DESIGN.md: within 2×); scan_over_raw adds power, detection, refinement and noise on top.
+// (budget: within 2×); scan_over_raw adds power, detection, refinement and noise on top.
 void BM_RadarScan_OverRawEmbree(benchmark::State& state) {
   MineBench& b = bench();
   using clock = std::chrono::steady_clock;

@@ -1,6 +1,6 @@
 // Per-scan cost of each scan-matching method on Hugin-sized scans (~10 000 points, 80° × 30°,
 // 42 m) of a synthetic tunnel drive at the mine's 5.8 m/s and the Hugin's 16 Hz, on one core
-// (DESIGN.md budget: ≥ 80 Hz, i.e. ≤ 12.5 ms per scan). Also the core pieces on one scan.
+// (budget, docs/ARCHITECTURE.md: ≥ 80 Hz, i.e. ≤ 12.5 ms per scan). Also the core pieces on one scan.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 

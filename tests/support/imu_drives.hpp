@@ -60,7 +60,7 @@ inline Trajectory curvy_drive(double duration_s, double still_s = 3.0, double sa
   return Trajectory::fit(poses);
 }
 
-// A mine-like drive (DESIGN.md: tunnel network with long straights, 21 km/h average): 6 m/s on
+// A mine-like drive (the study's mine: long straights, 21 km/h average, Kubelka et al. 2024): 6 m/s on
 // straights of 100–300 m, 4 m/s through 45–90° turns of 15–25 m radius (lateral ≈ 1 m/s²), speed
 // changes as a 3 s first-order lag, ±3 % grades, 1–2 Hz roll/pitch bumps of ~0.3° and 1.5 Hz
 // vertical bumps of 1 cm. Standstill for `still_s` at both ends.

@@ -156,7 +156,7 @@ struct RadarSpec {
   double t_first_s = 0.0;            // first scan no earlier than this
 };
 
-// Radar velocity in R: v_R = R_R_B (v_B + ω_B × t_B_R) (DESIGN.md, Doppler convention).
+// Radar velocity in R: v_R = R_R_B (v_B + ω_B × t_B_R) (docs/CONVENTIONS.md, Doppler).
 inline Vec3 radar_velocity(const TrajectoryState& s, const Calibration& c) {
   const Mat3 R_B_R = c.T_B_radar.linear();
   const Vec3 v_B = s.q_W_B.conjugate() * s.v_W;

@@ -83,7 +83,7 @@ inline Iso3 mount(const Vec3& t_BR, double pitch_rad = 0.0, double yaw_rad = 0.0
   return T;
 }
 
-// The radar origin velocity in R at t (DESIGN.md: v_R = R_RB (v_B + ω_B × t_BR)), computed
+// The radar origin velocity in R at t (docs/CONVENTIONS.md: v_R = R_R_B (v_B + ω_B × t_B_R)), computed
 // independently of the model.
 inline Vec3 radar_velocity_R(const Trajectory& traj, const Iso3& T_B_R, double t) {
   const TrajectoryState st = traj.state(t);

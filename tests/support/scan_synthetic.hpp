@@ -3,7 +3,7 @@
 // raydar_odometry). A scene is a set of axis-aligned boxes: the inside of a room or tunnel plus
 // solid boxes (pillars, crates) that pin the along-track direction. A scan casts random rays in a
 // radar-like FOV from the sensor, takes the nearest box surface, adds range noise and reports the
-// point in the sensor frame with its noise-free Doppler (v_d = −r̂·v_R, DESIGN.md).
+// point in the sensor frame with its noise-free Doppler (v_d = −r̂·v_R, docs/CONVENTIONS.md).
 #include <algorithm>
 #include <cmath>
 #include <limits>

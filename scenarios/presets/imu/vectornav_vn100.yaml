@@ -1,5 +1,5 @@
 # VectorNav VN-100 (MEMS IMU/AHRS). Units are in the key names. Numbers and sources:
-# ../shared/reference/sim_peers.md §2.4 and docs/IMU.md.
+# a public Kalibr IMU yaml citing the VectorNav datasheet and support, the VN-100 User Manual UM001; docs/IMU.md.
 rate_hz: 400                           # the AHRS output rate used here (IMU samples internally at 800 Hz, UM001)
 stamp_offset_s: 0.0                    # hardware-stamped samples
 stamp_jitter_sigma_s: 0.0              # modelling choice
@@ -35,7 +35,7 @@ ahrs:
     tilt_time_s: 30.0                  # modelling choice
     tilt_accel_gain: 0.15              # modelling choice
     tilt_accel_time_s: 10.0            # modelling choice
-    heading_drift_deg_per_h: 10.0      # modelling choice: "weaker heading" (DESIGN.md): residual bias at the in-run stability
+    heading_drift_deg_per_h: 10.0      # modelling choice: a weaker heading than the MTi-30's: residual bias at the in-run stability
     heading_bias_gm_sigma_deg_per_h: 3.0  # modelling choice
     heading_bias_gm_time_s: 600.0      # modelling choice
     heading_arw_deg_per_rth: 0.21      # the gyro's ARW: 60 × 0.0035 °/s/√Hz

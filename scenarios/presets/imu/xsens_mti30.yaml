@@ -1,7 +1,7 @@
 # Xsens MTi-30 AHRS (MTi 10-series, 5th generation), as on the study's mine rig.
 # Units are in the key names (rps = rad/s, mps2 = m/s², rthz = √Hz). Numbers and sources:
-# ../shared/reference/sim_peers.md §2.3 (datasheet transcriptions) and docs/IMU.md.
-rate_hz: 400                           # the study's IMU rate; MTi-30 outputs up to 400 Hz (sim_peers §2.3)
+# the MTi 10-series datasheet (as transcribed in public code), the MTi User Manual MT0605P; docs/IMU.md.
+rate_hz: 400                           # the study's IMU rate (Kubelka et al. 2024, §IV-A); MTi-30 outputs up to 400 Hz
 stamp_offset_s: 0.0                    # hardware-stamped samples: the header is the sample time
 stamp_jitter_sigma_s: 0.0              # modelling choice: no stamp jitter on a hardware clock
 latency_s: 0.002                       # modelling choice [unverified]: ~2 ms USB/serial transport
@@ -33,10 +33,10 @@ ahrs:
   heading_origin: start                # VRU_general has no north reference: heading 0 at the first sample
   emulated:
     tilt_sigma_deg: 0.2                # roll/pitch 0.2° static accuracy (MTi User Manual MT0605P §4.3)
-    tilt_time_s: 30.0                  # modelling choice (sim_peers §2.5: 10–60 s)
+    tilt_time_s: 30.0                  # modelling choice (a slow filter tilt error; 10–60 s are plausible)
     tilt_accel_gain: 0.1               # modelling choice: keeps accelerating/turning tilt within the 0.5° dynamic spec
     tilt_accel_time_s: 10.0            # modelling choice: the filter's accelerometer time constant
-    heading_drift_deg_per_h: 3.0       # study / DESIGN.md: unreferenced heading drifts ~3 °/h (not confirmed by Xsens docs)
+    heading_drift_deg_per_h: 3.0       # the study (§IV-A): VRU General heading drifts ~3 °/h (not confirmed by Xsens docs)
     heading_bias_gm_sigma_deg_per_h: 1.0  # modelling choice: slow wander of the residual yaw-gyro bias
     heading_bias_gm_time_s: 600.0      # modelling choice
     heading_arw_deg_per_rth: 1.8       # the gyro's ARW: 60 × 0.03 °/s/√Hz

@@ -1,8 +1,8 @@
 # Sensrad Hugin A3 (early "A3-Sample" unit) in its short-range profile, as on the study's mine and
-# forest rigs. Sources: the study (seeds/000_*.txt §"Datasets"), the mine-and-forest dataset README
-# and Kubelka's ekf-rio calibration (reference/reve_rio.md §3–4), sim_peers.md §1.9. Values marked
-# "modelling choice" are not published; they are set so the model's behaviour matches the study's
-# description (points per scan, "very accurate" Doppler). docs/RADAR.md explains every key.
+# forest rigs. Sources: the study (Kubelka, Fritz & Magnusson, ICRA 2024, §IV-A); the README of
+# kubelvla/mine-and-forest-radar-dataset and Kubelka's ekf-rio calibration calib_oru.yaml posted in
+# its issue #1. Values marked "modelling choice" are not published; they make the model match the
+# study's description (points per scan, "very accurate" Doppler). docs/RADAR.md explains every key.
 
 # Frame timing
 rate_hz: 16                        # study: 16 Hz frame rate; calibration radar_rate: 16
@@ -20,7 +20,7 @@ elevation_resolution_deg: 1.7      # study: 1.7°
 range_resolution_m: 0.1            # study: 0.1 m in the short-range profile
 min_range_m: 0.5                   # modelling choice: near-field blind zone
 max_range_m: 42                    # study: 42 m maximum range in short-range mode
-subrays_azimuth: 4                 # modelling choice: 4×4 sub-rays per cell (sim_peers §1.9: 3×3–8×8)
+subrays_azimuth: 4                 # modelling choice: 4×4 sub-rays per cell (points converge with sub-rays, docs/RADAR.md §2)
 subrays_elevation: 4
 
 # Power
@@ -35,7 +35,7 @@ range_spread_max_bins: 8           # modelling choice: at most 0.8 m of range pe
 noise_floor_dbm: -100              # modelling choice: power field = snr_db − 100 (dBm-like)
 
 # Detection
-detection_model: swerling1         # sim_peers §1.9 step 4: Pd = Pfa^(1/(1+SNR))
+detection_model: swerling1         # Swerling I, square-law detector (Swerling 1960): Pd = Pfa^(1/(1+SNR))
 false_alarm_probability: 1.0e-5    # modelling choice: ~3 false alarms per scan over 480k cells
 detection_threshold_db: 10         # used by detection_model threshold only
 position_refinement: power_centroid
@@ -43,7 +43,7 @@ max_points: 20000                  # modelling choice: above the dataset's 5 000
 
 # Measurement noise
 range_noise: true
-range_sigma_m: 0.029               # ΔR/√12 for 0.1 m bins (sim_peers §1.9 step 5)
+range_sigma_m: 0.029               # ΔR/√12: σ of a uniform error over one 0.1 m range bin
 angle_noise: true
 azimuth_beamwidth_deg: 1.25        # beamwidth = the angular resolution
 elevation_beamwidth_deg: 1.7
@@ -68,4 +68,4 @@ sidelobe_level_db: -25             # used when sidelobes is on: two-way sidelobe
 sidelobe_offset_cells: 2
 
 # Ray engine
-embree_isa: avx2                   # sim_peers §3.4: same ISA → bit-identical hits
+embree_isa: avx2                   # same ISA → bit-identical hits (RenderKit/embree #51, #596; docs/RADAR.md §1)

@@ -58,4 +58,4 @@ sidelobes: false
 sidelobe_level_db: -25
 sidelobe_offset_cells: 2
 
-embree_isa: avx2                   # sim_peers §3.4
+embree_isa: avx2                   # same ISA → bit-identical hits (docs/RADAR.md §1)

@@ -1,6 +1,6 @@
 # Oculii Eagle 4D imaging radar, as in the study's Car Park sequence (from NTU4DRadLM / 4DRadarSLAM).
-# Sources: the study (seeds/000_*.txt §"Datasets": FOV, resolutions, range, ~5 000 points),
-# the Eagle user manual pages (reference/reve_rio.md §4.2), sim_peers.md §1.9. Values marked
+# Sources: the study (Kubelka, Fritz & Magnusson, ICRA 2024, §IV-A: FOV, resolutions, range, ~5 000
+# points) and the Oculii Eagle user manual (native frame, 120° × 40° FOV). Values marked
 # "modelling choice" are not published. docs/RADAR.md explains every key.
 
 # Frame timing
@@ -67,4 +67,4 @@ sidelobe_level_db: -25             # modelling choice
 sidelobe_offset_cells: 2           # modelling choice
 
 # Ray engine
-embree_isa: avx2                   # sim_peers §3.4
+embree_isa: avx2                   # same ISA → bit-identical hits (docs/RADAR.md §1)
