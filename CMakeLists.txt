@@ -15,6 +15,16 @@ option(RAYDAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(RAYDAR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(RAYDAR_BUILD_BENCH "Build the Google Benchmark executable raydar_bench" ON)
 option(RAYDAR_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only; see .ci/fuzz)" OFF)
+# A unity build compiles each library's sources in batches of eight, so the heavy headers (CLI11's
+# global validators, nlohmann/json, Eigen, yaml-cpp) are parsed and code-generated once per batch,
+# not once per file: the `raydar` target builds in half the CPU time (docs/ARCHITECTURE.md, "Build
+# time"). Sources stay self-contained (file-local names in anonymous namespaces must not clash across a
+# folder). Developers who rebuild one file at a time may prefer -DRAYDAR_UNITY_BUILD=OFF.
+option(RAYDAR_UNITY_BUILD "Compile each library's sources in batches (faster clean builds)" ON)
+if(RAYDAR_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(RAYDAR_SANITIZE)
@@ -28,6 +38,14 @@ if(RAYDAR_FUZZ)
   # Every library gets coverage instrumentation and the sanitizers; the harnesses add the driver.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+# Instrumented executables carry ~180 MB of code and debug information each: LLVM's lld links one in
+# under a second where GNU ld takes ~5 s (docs/ARCHITECTURE.md, "Build time"). .ci/setup installs it.
+if(RAYDAR_SANITIZE OR RAYDAR_FUZZ)
+  find_program(RAYDAR_LLD ld.lld)
+  if(RAYDAR_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
 endif()
 
 include(cmake/RaydarDeps.cmake)

@@ -153,16 +153,20 @@ std::optional<OdometryEstimate> RadarInertialEkf::add_radar(const RadarScan& sca
 }
 
 OdometryEstimate RadarInertialEkf::estimate() const {
+  return body_estimate(x_, P_, have_last_ ? last_imu_.gyro_rps : x_.b_g, T_S_B_);
+}
+
+OdometryEstimate body_estimate(const NavState& x, const MatE& P, const Vec3& gyro_S, const Iso3& T_S_B) {
   OdometryEstimate e;
-  e.t = x_.t;
-  const Mat3 R_W_S = x_.q_W_S.toRotationMatrix();
-  const Vec3 t_S_B = T_S_B_.translation();
-  const Vec3 w = have_last_ ? Vec3(last_imu_.gyro_rps - x_.b_g) : Vec3::Zero();
+  e.t = x.t;
+  const Mat3 R_W_S = x.q_W_S.toRotationMatrix();
+  const Vec3 t_S_B = T_S_B.translation();
+  const Vec3 w = gyro_S - x.b_g;
   const Vec3 lever_W = R_W_S * t_S_B;
   const Vec3 lever_rate_W = R_W_S * w.cross(t_S_B);
-  e.p_W = x_.p_W + lever_W;
-  e.v_W = x_.v_W + lever_rate_W;
-  e.q_W_B = (x_.q_W_S * Quat(T_S_B_.linear())).normalized();
+  e.p_W = x.p_W + lever_W;
+  e.v_W = x.v_W + lever_rate_W;
+  e.q_W_B = (x.q_W_S * Quat(T_S_B.linear())).normalized();
   e.has_velocity = true;
   e.has_covariance = true;
   // Body-origin errors: δp_B = δp − [R t]× δθ, δv_B = δv − [R(ω×t)]× δθ + R[t]× δb_g, δθ_B = δθ.
@@ -173,7 +177,7 @@ OdometryEstimate RadarInertialEkf::estimate() const {
   J.block<3, 3>(3, kTh) = -hat(lever_rate_W);
   J.block<3, 3>(3, kBg) = R_W_S * hat(t_S_B);
   J.block<3, 3>(6, kTh) = Mat3::Identity();
-  e.P = J * P_ * J.transpose();
+  e.P = J * P * J.transpose();
   return e;
 }
 

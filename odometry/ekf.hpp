@@ -131,6 +131,12 @@ struct RadarVelocityPrediction {
 };
 RadarVelocityPrediction predict_radar_velocity(const NavState& x, const Vec3& gyro_S, bool use_gyro);
 
+// The body-frame estimate of a state: the body origin's position and velocity (lever arm t_S_B,
+// rotating at the bias-corrected gyro rate ω = gyro_S − b_g) and the body attitude, with the
+// covariance carried to them to first order, P_B = J P Jᵀ (errors as in the filter: world-frame
+// δp, δv, left δθ; the Jacobian is checked against finite differences in the tests).
+OdometryEstimate body_estimate(const NavState& x, const MatE& P, const Vec3& gyro_S, const Iso3& T_S_B);
+
 class RadarInertialEkf : public OdometryMethod {
  public:
   explicit RadarInertialEkf(EkfConfig cfg = {}, std::uint64_t seed = 0);

@@ -1,8 +1,8 @@
 # One test executable per file: tests/<module>_<unit>_test.cpp → test_<module>_<unit>, linked with
 # that layer's library (module ∈ sim, worlds, odometry, recording, sensors, drive, app; `app` tests
 # link the CLI too). Files named <module>_e2e_<unit>_test.cpp are end-to-end tests (label `e2e`,
-# normal build only); all others are unit tests (label `unit`, also run under AddressSanitizer +
-# UBSan). Headers shared by several tests live in tests/support/.
+# normal build only: the sanitizer and fuzzing builds do not compile them); all others are unit tests
+# (label `unit`, also run under AddressSanitizer + UBSan). Headers shared by several tests live in tests/support/.
 include(GoogleTest)
 
 set(RAYDAR_TEST_LIB_sim raydar_sim)
@@ -12,6 +12,17 @@ set(RAYDAR_TEST_LIB_odometry raydar_odometry)
 set(RAYDAR_TEST_LIB_recording raydar_recording)
 set(RAYDAR_TEST_LIB_drive raydar_drive)
 set(RAYDAR_TEST_LIB_app raydar_cli)
+
+# Runs several e2e tests read (tests/support/e2e_runs.hpp, shared_run): each shipped short scenario
+# as it is, made once per ctest invocation by a fixture test before the executables below that read it.
+set(RAYDAR_SHARED_RUN_READERS app_e2e_run app_e2e_study app_e2e_roundtrip)
+if(NOT RAYDAR_SANITIZE AND NOT RAYDAR_FUZZ)
+  foreach(run mine_short carpark_short)
+    add_test(NAME E2eRun.${run} COMMAND raydar run ${PROJECT_SOURCE_DIR}/scenarios/${run}.yaml
+             -o ${PROJECT_BINARY_DIR}/e2e_runs/${run} --force -q)
+    set_tests_properties(E2eRun.${run} PROPERTIES LABELS e2e FIXTURES_SETUP e2e_shared_runs)
+  endforeach()
+endif()
 
 file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${test_srcs})
@@ -24,7 +35,7 @@ foreach(src ${test_srcs})
   set(label unit)
   if(stem MATCHES "_e2e_")
     set(label e2e)
-    if(RAYDAR_SANITIZE)
+    if(RAYDAR_SANITIZE OR RAYDAR_FUZZ)
       continue()
     endif()
   endif()
@@ -32,7 +43,11 @@ foreach(src ${test_srcs})
   target_link_libraries(test_${stem} PRIVATE ${RAYDAR_TEST_LIB_${module}} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(test_${stem} PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              RAYDAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(test_${stem} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 120)
+  set(fixture "")
+  if(stem IN_LIST RAYDAR_SHARED_RUN_READERS)
+    set(fixture FIXTURES_REQUIRED e2e_shared_runs)
+  endif()
+  gtest_discover_tests(test_${stem} PROPERTIES LABELS ${label} ${fixture} DISCOVERY_TIMEOUT 120)
 endforeach()
 
 if(RAYDAR_BUILD_BENCH)

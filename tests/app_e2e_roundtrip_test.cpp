@@ -40,11 +40,11 @@ void expect_same_trajectory(const fs::path& a, const fs::path& b, double tol_m, 
 }  // namespace
 
 TEST(AppRoundTrip, BagReplayGivesTheInMemoryEstimates) {
-  const fs::path mem = scratch("mem"), data = scratch("data"), replay_bag = scratch("bag"), replay_dir = scratch("dir");
+  // The in-memory estimates are those of the shipped car park run (every method).
+  const fs::path mem = e2e::shared_run("carpark_short"), data = scratch("data"), replay_bag = scratch("bag"),
+                 replay_dir = scratch("dir");
   const std::string scenario = (kSrc / "scenarios" / "carpark_short.yaml").string();
-  const std::string methods = "methods=[imu_doppler,ekf,icp]";
-  ASSERT_EQ(raydar_cli({"run", scenario, "-o", mem.string(), "--set", methods, "--no-plots", "-q"}), 0);
-  ASSERT_EQ(raydar_cli({"simulate", scenario, "-o", data.string(), "--set", methods, "-q"}), 0);
+  ASSERT_EQ(raydar_cli({"simulate", scenario, "-o", data.string(), "-q"}), 0);
   ASSERT_TRUE(fs::exists(data / "dataset.bag"));
   ASSERT_TRUE(fs::exists(data / "truth.tum"));
   ASSERT_EQ(raydar_cli({"odometry", (data / "dataset.bag").string(), "-o", replay_bag.string(), "--methods",

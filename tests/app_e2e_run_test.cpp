@@ -15,8 +15,7 @@ using namespace raydar;
 using namespace raydar::e2e;
 
 TEST(AppRun, MineShortWritesTheDesignLayoutAndSchemaForEveryMethod) {
-  const fs::path out = scratch("mine_short_all");
-  run_scenario(request("mine_short.yaml", out, {}, true));
+  const fs::path out = shared_run("mine_short");
   for (const char* f : {"scenario.resolved.yaml", "truth.tum", "metrics.json", "summary.md", "report.html",
                         "diagnostics/scans.csv", "diagnostics/scan_pair.csv", "diagnostics/map_xy.csv",
                         "plots/scan_pair.png"})
@@ -61,21 +60,33 @@ TEST(AppRun, MineShortWritesTheDesignLayoutAndSchemaForEveryMethod) {
   EXPECT_TRUE(m["methods"]["imu_doppler"]["nees"].is_null());
   // No temporary folders left beside OUT.
   for (const auto& e : fs::directory_iterator(out.parent_path()))
-    EXPECT_EQ(e.path().filename().string().find(".raydar_e2e_mine_short_all.tmp"), std::string::npos);
+    EXPECT_EQ(e.path().filename().string().find(".mine_short.tmp"), std::string::npos) << e.path();
 }
 
-TEST(AppRun, SameSeedGivesIdenticalFiles) {
-  const fs::path a = scratch("det_a"), b = scratch("det_b");
-  const std::vector<std::string> sets = {"methods=[imu_doppler,icp]"};
-  run_scenario(request("carpark_short.yaml", a, sets));
-  run_scenario(request("carpark_short.yaml", b, sets));
-  for (const char* f : {"truth.tum", "estimates/imu_doppler.tum", "estimates/icp.tum", "diagnostics/scans.csv",
-                        "scenario.resolved.yaml"})
+TEST(AppRun, SameSeedGivesIdenticalFilesWhicheverMethodsRunBeside) {
+  // The shipped car park run (every method) against a second run of the same seed with two of its
+  // methods: the world, the drive, the scans and each method's estimate do not depend on which
+  // other methods run, so every file the two share is the same byte for byte.
+  const fs::path a = shared_run("carpark_short"), b = scratch("det_b");
+  run_scenario(request("carpark_short.yaml", b, {"methods=[imu_doppler,icp]"}));
+  for (const char* f : {"truth.tum", "estimates/imu_doppler.tum", "estimates/icp.tum", "diagnostics/scans.csv"})
     EXPECT_EQ(slurp(a / f), slurp(b / f)) << f;
+  // The resolved scenario differs in its methods line only.
+  auto without_methods = [](std::string text) {
+    const std::size_t at = text.find("\nmethods: ");
+    return at == std::string::npos ? text : text.erase(at + 1, text.find('\n', at + 1) - at);
+  };
+  EXPECT_NE(slurp(a / "scenario.resolved.yaml"), slurp(b / "scenario.resolved.yaml"));
+  EXPECT_EQ(without_methods(slurp(a / "scenario.resolved.yaml")), without_methods(slurp(b / "scenario.resolved.yaml")));
   auto ma = read_json(a / "metrics.json"), mb = read_json(b / "metrics.json");
+  ASSERT_EQ(mb["methods"].size(), 2u);
+  for (const char* id : {"imu_doppler", "icp"}) {
+    for (auto* m : {&ma, &mb}) (*m)["methods"][id].erase("runtime_ms_per_scan");
+    EXPECT_EQ(ma["methods"][id], mb["methods"][id]) << id;
+  }
   for (auto* m : {&ma, &mb}) {
-    (*m).erase("sim");
-    for (auto& [k, v] : (*m)["methods"].items()) v.erase("runtime_ms_per_scan");
+    for (const char* k : {"wall_s", "world_s", "drive_s", "sense_s", "methods_s"}) (*m)["sim"].erase(k);  // wall clock
+    (*m).erase("methods");
   }
   EXPECT_EQ(ma, mb);
 }
@@ -95,8 +106,10 @@ TEST(AppRun, FailureAfterStartLeavesNoOutputFolder) {
   // The report's plot step fails (no usable Python): everything before it was written to the
   // temporary folder, which must vanish with the error.
   const fs::path out = scratch("fail_late");
+  RunRequest r = request("carpark_short.yaml", out, {}, true);
+  r.scenario_path = (kSrc / "tests" / "data" / "tiny.yaml").string();  // the smallest run with a report
   setenv("RAYDAR_PYTHON", "/bin/false", 1);
-  EXPECT_THROW(run_scenario(request("carpark_short.yaml", out, {"methods=[imu_doppler]"}, true)), DataError);
+  EXPECT_THROW(run_scenario(r), DataError);
   unsetenv("RAYDAR_PYTHON");
   EXPECT_FALSE(fs::exists(out));
   for (const auto& e : fs::directory_iterator(out.parent_path()))

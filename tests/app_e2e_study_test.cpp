@@ -22,9 +22,9 @@ TEST(StudyMine, LagCompensationKeepsTheZeroLatencyAccuracyTheArrivalFilterLoses)
   // 0.1 s, ekf fuses each scan as if measured on arrival and loses accuracy; ekf_lagcomp fuses it at
   // its measurement time and keeps the zero-latency APE. How much ekf loses varies with the seed
   // (1.1–6.5× over seeds 1–5, docs/RESULTS.md; 2.6× on seed 1): the bound is 1.5×.
-  const fs::path out0 = scratch("study_mine_no_latency"), out1 = scratch("study_mine_latency");
+  // The shipped mine_short run has the Hugin's latency; the zero-latency run is made here.
+  const fs::path out0 = scratch("study_mine_no_latency"), out1 = shared_run("mine_short");
   run_scenario(request("mine_short.yaml", out0, {"radar.latency_s=0", "methods=[ekf,ekf_lagcomp]"}));
-  run_scenario(request("mine_short.yaml", out1, {"radar.latency_s=0.1", "methods=[ekf,ekf_lagcomp]"}));
   const auto m0 = read_json(out0 / "metrics.json"), m1 = read_json(out1 / "metrics.json");
   auto ape = [](const auto& m, const char* id) { return m["methods"][id]["ape_trans_m"]["rmse"].template get<double>(); };
   const double ape0 = ape(m0, "ekf");
@@ -37,8 +37,7 @@ TEST(StudyMine, LagCompensationKeepsTheZeroLatencyAccuracyTheArrivalFilterLoses)
 TEST(StudyCarpark, ScanToSubmapIcpBeatsImuDopplerInRpeRotationWithTheEagle) {
   // The study: on the Oculii Eagle's dense scans in the car park, scan matching did well and beat
   // IMU+Doppler in relative rotation (the VectorNav's heading drift is what IMU+Doppler integrates).
-  const fs::path out = scratch("study_carpark");
-  run_scenario(request("carpark_short.yaml", out, {}));
+  const fs::path out = shared_run("carpark_short");
   const auto m = read_json(out / "metrics.json");
   for (const char* rpe : {"rpe_1m", "rpe_10m"}) {
     const double icp = m["methods"]["icp"][rpe]["rot_deg"]["median"].get<double>();

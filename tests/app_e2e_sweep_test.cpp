@@ -102,7 +102,9 @@ std::string capture(const std::string& cmd) {
 }
 }  // namespace
 
-TEST(AppSweep, TinySweepRunsLocallyAndAggregatesPerPointAndMethod) {
+// One local run of the tiny sweep feeds both checks: its aggregation, and a real Slurm job array's
+// results against it.
+TEST(AppSweep, TinySweepAggregatesLocallyAndASlurmJobArrayGivesTheSameResults) {
   const fs::path out = scratch("local");
   ASSERT_EQ(sh(kRaydar.string() + " sweep " + kSweep.string() + " -o " + out.string() + " --jobs 2"), 0);
   const auto results = csv(out / "results.csv");
@@ -137,6 +139,23 @@ TEST(AppSweep, TinySweepRunsLocallyAndAggregatesPerPointAndMethod) {
       for (const auto& p : paths) EXPECT_NE(std::find(allowed.begin(), allowed.end(), p), allowed.end()) << method << ": " << p;
     }
   }
+
+  // The same sweep as a Slurm job array on the single-node cluster of .ci/slurm-up. OUT with a
+  // space: sweep.sbatch quotes it on its --output and exec lines.
+  ASSERT_EQ(sh("bash " + (kSrc / ".ci" / "slurm-up").string()), 0) << "single-node Slurm did not start";
+  const fs::path slurm = scratch("slurm out");
+  ASSERT_EQ(sh(kRaydar.string() + " sweep " + kSweep.string() + " -o '" + slurm.string() + "' --slurm --submit --no-plots"), 0);
+  const std::string job = slurp(slurm / "slurm" / "job_id").substr(0, slurp(slurm / "slurm" / "job_id").find('\n'));
+  ASSERT_FALSE(job.empty());
+  EXPECT_NE(slurp(slurm / "sweep.sbatch").find("#SBATCH --array=0-7"), std::string::npos);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!capture("squeue -h -j " + job + " 2>/dev/null").empty() && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(10))
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_EQ(sh(kRaydar.string() + " sweep --collect '" + slurm.string() + "' --no-plots"), 0);
+  EXPECT_TRUE(fs::exists(slurm / "slurm" / (job + "_0.out")));
+  EXPECT_EQ(finished_runs(slurm), 8u);
+  EXPECT_EQ(slurp(slurm / "results.csv"), slurp(out / "results.csv"));
+  EXPECT_EQ(slurp(slurm / "summary.csv"), slurp(out / "summary.csv"));
 }
 
 TEST(AppSweep, KilledSweepResumesWithOnlyTheMissingRuns) {
@@ -176,25 +195,6 @@ TEST(AppSweep, KilledSweepResumesWithOnlyTheMissingRuns) {
   for (const auto& e : fs::directory_iterator(out / "runs"))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "stale temporary " << e.path();
   EXPECT_EQ(csv(out / "results.csv").size(), 17u);
-}
-
-TEST(AppSweep, SlurmJobArrayGivesTheSameResultsAsTheLocalRun) {
-  ASSERT_EQ(sh("bash " + (kSrc / ".ci" / "slurm-up").string()), 0) << "single-node Slurm did not start";
-  // OUT with a space: sweep.sbatch quotes it on its --output and exec lines.
-  const fs::path local = scratch("slurm_ref"), out = scratch("slurm out");
-  ASSERT_EQ(sh(kRaydar.string() + " sweep " + kSweep.string() + " -o " + local.string() + " --jobs 2 --no-plots"), 0);
-  ASSERT_EQ(sh(kRaydar.string() + " sweep " + kSweep.string() + " -o '" + out.string() + "' --slurm --submit --no-plots"), 0);
-  const std::string job = slurp(out / "slurm" / "job_id").substr(0, slurp(out / "slurm" / "job_id").find('\n'));
-  ASSERT_FALSE(job.empty());
-  EXPECT_NE(slurp(out / "sweep.sbatch").find("#SBATCH --array=0-7"), std::string::npos);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!capture("squeue -h -j " + job + " 2>/dev/null").empty() && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(10))
-    std::this_thread::sleep_for(std::chrono::seconds(1));
-  ASSERT_EQ(sh(kRaydar.string() + " sweep --collect '" + out.string() + "' --no-plots"), 0);
-  EXPECT_TRUE(fs::exists(out / "slurm" / (job + "_0.out")));
-  EXPECT_EQ(finished_runs(out), 8u);
-  EXPECT_EQ(slurp(out / "results.csv"), slurp(local / "results.csv"));
-  EXPECT_EQ(slurp(out / "summary.csv"), slurp(local / "summary.csv"));
 }
 
 TEST(AppSweep, BadSweepFilesFailBeforeAnyRunNamingTheKey) {

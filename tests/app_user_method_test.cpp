@@ -43,7 +43,9 @@ TEST(UserMethod, RunsBesideTheScenariosMethodsAndIsScoredTheSameWay) {
   const fs::path dir = raydar::testing::fresh_dir("user_method");
   RunRequest req;
   req.scenario_path = RAYDAR_SOURCE_DIR "/tests/data/tiny.yaml";
-  req.overrides = {"methods=[imu_doppler]"};
+  // The plumbing, not the sensor, is under test: a 2 Hz radar of one sub-ray per beam keeps the run
+  // short under the sanitizers (2.6 s against tiny's 7.5 s in Release; ~20× that under ASan).
+  req.overrides = {"methods=[imu_doppler]", "radar.rate_hz=2", "radar.subrays_azimuth=1", "radar.subrays_elevation=1"};
   req.out = dir / "out";
   req.plots = false;
   req.user_methods = {imu_doppler_as("my_copy")};

@@ -130,6 +130,44 @@ TEST(Ekf, RadarVelocityJacobianMatchesFiniteDifferences) {
   }
 }
 
+// The estimate the metrics score is the body origin's, not the IMU's: its covariance must be the
+// filter's carried through the lever arm (position and, turning, velocity) and the mount rotation.
+// The NEES (odometry/nees.cpp) forms world-frame δp, δv and the left δθ = Log(R R̂ᵀ); so does this.
+TEST(Ekf, BodyEstimateCovarianceIsTheFilterCovarianceCarriedByFiniteDifferences) {
+  Rng rng(43);
+  for (int trial = 0; trial < 10; ++trial) {
+    const NavState x = random_state(rng);
+    const Vec3 gyro(0.3 * rng.normal(), 0.3 * rng.normal(), 0.5 * rng.normal());
+    Iso3 T_S_B = Iso3::Identity();
+    T_S_B.linear() = so3::exp(Vec3(0.2 * rng.normal(), 0.2 * rng.normal(), rng.normal())).toRotationMatrix();
+    T_S_B.translation() = Vec3(1.2 * rng.normal(), 0.5 * rng.normal(), 0.8 * rng.normal());
+    Eigen::Matrix<double, kErrorStates, kErrorStates> A;
+    for (int i = 0; i < kErrorStates; ++i)
+      for (int j = 0; j < kErrorStates; ++j) A(i, j) = 0.1 * rng.normal();
+    const MatE P = A * A.transpose() + 1e-3 * MatE::Identity();
+    const OdometryEstimate e = body_estimate(x, P, gyro, T_S_B);
+    // The nominal values: the body origin at the lever arm, moving with ω × lever, its attitude.
+    const Mat3 R = x.q_W_S.toRotationMatrix();
+    EXPECT_LT((e.p_W - (x.p_W + R * T_S_B.translation())).norm(), 1e-12);
+    EXPECT_LT((e.v_W - (x.v_W + R * (gyro - x.b_g).cross(T_S_B.translation()))).norm(), 1e-12);
+    EXPECT_LT(so3::angle(e.q_W_B.conjugate() * (x.q_W_S * Quat(T_S_B.linear()))), 1e-12);
+    // J by central differences of the three outputs over every error state.
+    Eigen::Matrix<double, 9, kErrorStates> J;
+    const double h = 1e-6;
+    for (int k = 0; k < kErrorStates; ++k) {
+      VecE d = VecE::Zero();
+      d(k) = h;
+      const OdometryEstimate ep = body_estimate(perturbed(x, d), P, gyro, T_S_B);
+      const OdometryEstimate em = body_estimate(perturbed(x, -d), P, gyro, T_S_B);
+      J.block<3, 1>(0, k) = (ep.p_W - em.p_W) / (2 * h);
+      J.block<3, 1>(3, k) = (ep.v_W - em.v_W) / (2 * h);
+      J.block<3, 1>(6, k) = so3::log(ep.q_W_B * em.q_W_B.conjugate()) / (2 * h);
+    }
+    const Eigen::Matrix<double, 9, 9> P_fd = J * P * J.transpose();
+    EXPECT_LT((e.P - P_fd).norm(), 1e-6 * P_fd.norm()) << "trial " << trial;
+  }
+}
+
 TEST(Ekf, PropagationJacobianMatchesFiniteDifferences) {
   Rng rng(42);
   EkfConfig cfg;

@@ -14,7 +14,7 @@ namespace {
 
 // One piece of an actor's schedule on [t0, t1): standing at u0 (u0 == u1) or moving u0 → u1, its
 // heading offset turning yaw0 → yaw1 (about z, relative to the lane direction).
-struct Piece {
+struct SchedulePiece {
   double t0, t1, u0, u1, yaw0, yaw1;
 };
 
@@ -25,7 +25,7 @@ double min_jerk(double tau) {
   return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
 }
 
-std::vector<Piece> schedule(const ActorSpec& spec, const Lane& lane, double duration_s, Rng& rng) {
+std::vector<SchedulePiece> schedule(const ActorSpec& spec, const Lane& lane, double duration_s, Rng& rng) {
   const double v_peak = rng.uniform(spec.speed_min_mps, spec.speed_max_mps);
   const double move_s = 1.875 * lane.length_m / v_peak;
   bool at_far_end = rng.bernoulli(0.5);
@@ -34,7 +34,7 @@ std::vector<Piece> schedule(const ActorSpec& spec, const Lane& lane, double dura
   double t = -rng.uniform(0.0, first_stop + move_s);
   // A walker arrived facing the end it stands at and turns round during the stop.
   double yaw = spec.turns_at_ends && !at_far_end ? M_PI : 0.0;
-  std::vector<Piece> pieces;
+  std::vector<SchedulePiece> pieces;
   for (double stop = first_stop; t < duration_s;) {
     const double u = at_far_end ? lane.length_m : 0.0;
     const double turned = spec.turns_at_ends ? yaw + M_PI : yaw;
@@ -71,7 +71,7 @@ double segment_distance(const Vec3& q, const Vec3& a, const Vec3& b) {
 }  // namespace
 
 Trajectory shuttle_trajectory(const ActorSpec& spec, const Lane& lane, double duration_s, Rng& rng) {
-  const std::vector<Piece> pieces = schedule(spec, lane, duration_s, rng);
+  const std::vector<SchedulePiece> pieces = schedule(spec, lane, duration_s, rng);
   const double dt = 0.1;
   const auto n = static_cast<std::size_t>(std::ceil(duration_s / dt));
   PoseTrajectory samples;
@@ -80,7 +80,7 @@ Trajectory shuttle_trajectory(const ActorSpec& spec, const Lane& lane, double du
   for (std::size_t i = 0; i <= n; ++i) {
     const double t = static_cast<double>(i) * dt;
     while (k + 1 < pieces.size() && t >= pieces[k].t1) ++k;
-    const Piece& pc = pieces[k];
+    const SchedulePiece& pc = pieces[k];
     const double s = min_jerk((t - pc.t0) / (pc.t1 - pc.t0));
     const double u = pc.u0 + s * (pc.u1 - pc.u0);
     const double yaw = pc.yaw0 + s * (pc.yaw1 - pc.yaw0);

@@ -1,6 +1,10 @@
 // Shared helpers of the end-to-end tests: scratch folders, file contents, metrics.json, run requests.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -44,6 +48,26 @@ inline RunRequest request(const std::string& scenario, const fs::path& out, std:
   r.overrides = std::move(sets);
   r.plots = plots;
   return r;
+}
+
+// The run of scenarios/<stem>.yaml as shipped (every method, report and plots) that several e2e tests
+// read instead of each making its own: <build>/e2e_runs/<stem>. ctest makes it once per invocation
+// with the fixture tests E2eRun.<stem> (tests/CMakeLists.txt) before any test that needs it; a test
+// executable run on its own makes it here when it is missing or older than that executable, under a
+// lock so two such processes do not make it twice.
+inline fs::path shared_run(const std::string& stem) {
+  const fs::path dir = fs::path(RAYDAR_BINARY_DIR) / "e2e_runs", out = dir / stem;
+  fs::create_directories(dir);
+  const int lock = ::open((dir / (stem + ".lock")).c_str(), O_CREAT | O_RDWR, 0644);
+  if (lock >= 0) ::flock(lock, LOCK_EX);
+  const fs::path metrics = out / "metrics.json";
+  if (!fs::exists(metrics) || fs::last_write_time(metrics) < fs::last_write_time("/proc/self/exe")) {
+    RunRequest r = request(stem + ".yaml", out, {}, true);
+    r.force = true;
+    run_scenario(r);
+  }
+  if (lock >= 0) ::close(lock);
+  return out;
 }
 
 // metrics.json's value `key` of method `id`.
