@@ -16,7 +16,11 @@ set(RAYDAR_TEST_LIB_app raydar_cli)
 # Runs several e2e tests read (tests/support/e2e_runs.hpp, shared_run): each shipped short scenario
 # as it is, made once per ctest invocation by a fixture test before the executables below that read it.
 set(RAYDAR_SHARED_RUN_READERS app_e2e_run app_e2e_study app_e2e_roundtrip)
-if(NOT RAYDAR_SANITIZE AND NOT RAYDAR_FUZZ)
+set(RAYDAR_E2E ON)  # the instrumented builds run the unit label only
+if(RAYDAR_SANITIZE OR RAYDAR_FUZZ)
+  set(RAYDAR_E2E OFF)
+endif()
+if(RAYDAR_E2E)
   foreach(run mine_short carpark_short)
     add_test(NAME E2eRun.${run} COMMAND raydar run ${PROJECT_SOURCE_DIR}/scenarios/${run}.yaml
              -o ${PROJECT_BINARY_DIR}/e2e_runs/${run} --force -q)
@@ -35,7 +39,7 @@ foreach(src ${test_srcs})
   set(label unit)
   if(stem MATCHES "_e2e_")
     set(label e2e)
-    if(RAYDAR_SANITIZE OR RAYDAR_FUZZ)
+    if(NOT RAYDAR_E2E)
       continue()
     endif()
   endif()

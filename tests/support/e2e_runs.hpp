@@ -58,15 +58,17 @@ inline RunRequest request(const std::string& scenario, const fs::path& out, std:
 inline fs::path shared_run(const std::string& stem) {
   const fs::path dir = fs::path(RAYDAR_BINARY_DIR) / "e2e_runs", out = dir / stem;
   fs::create_directories(dir);
-  const int lock = ::open((dir / (stem + ".lock")).c_str(), O_CREAT | O_RDWR, 0644);
-  if (lock >= 0) ::flock(lock, LOCK_EX);
+  struct Lock {  // released (closed) on every way out, a failed run's exception included
+    int fd;
+    ~Lock() { if (fd >= 0) ::close(fd); }
+  } lock{::open((dir / (stem + ".lock")).c_str(), O_CREAT | O_RDWR, 0644)};
+  if (lock.fd >= 0) ::flock(lock.fd, LOCK_EX);
   const fs::path metrics = out / "metrics.json";
   if (!fs::exists(metrics) || fs::last_write_time(metrics) < fs::last_write_time("/proc/self/exe")) {
     RunRequest r = request(stem + ".yaml", out, {}, true);
     r.force = true;
     run_scenario(r);
   }
-  if (lock >= 0) ::close(lock);
   return out;
 }
 
