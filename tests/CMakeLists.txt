@@ -1,8 +1,12 @@
-# One test executable per file: tests/<module>_<unit>_test.cpp → test_<module>_<unit>, linked with
-# that layer's library (module ∈ sim, worlds, odometry, recording, sensors, drive, app; `app` tests
-# link the CLI too). Files named <module>_e2e_<unit>_test.cpp are end-to-end tests (label `e2e`,
-# normal build only: the sanitizer and fuzzing builds do not compile them); all others are unit tests
-# (label `unit`, also run under AddressSanitizer + UBSan). Headers shared by several tests live in tests/support/.
+# Unit tests: one executable per module, test_<module>, holding every tests/<module>_<unit>_test.cpp of
+# that module and linked with that layer's library only (module ∈ sim, worlds, odometry, recording,
+# sensors, drive, app; `app` tests link the CLI too). With RAYDAR_UNITY_BUILD its files compile in
+# batches like the libraries' (gtest, Eigen and the project headers parsed and code-generated once per
+# batch: half the compile time, docs/ARCHITECTURE.md "Build time"), so file-local names must not clash
+# within a module; helpers several files need live in tests/support/. Unit tests (label `unit`) also run
+# under AddressSanitizer + UBSan. Files named <module>_e2e_<unit>_test.cpp are end-to-end tests: one
+# executable each, test_<module>_e2e_<unit> (label `e2e`, normal build only: the sanitizer and fuzzing
+# builds do not compile them).
 include(GoogleTest)
 
 set(RAYDAR_TEST_LIB_sim raydar_sim)
@@ -29,6 +33,7 @@ if(RAYDAR_E2E)
 endif()
 
 file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(unit_modules "")
 foreach(src ${test_srcs})
   get_filename_component(file ${src} NAME_WE)
   string(REGEX MATCH "^[a-z]+" module ${file})
@@ -36,22 +41,39 @@ foreach(src ${test_srcs})
     message(FATAL_ERROR "tests/${file}.cpp: test files are named <module>_<unit>_test.cpp, module one of sim, worlds, odometry, recording, sensors, drive, app")
   endif()
   string(REGEX REPLACE "_test$" "" stem ${file})
-  set(label unit)
   if(stem MATCHES "_e2e_")
-    set(label e2e)
-    if(NOT RAYDAR_E2E)
-      continue()
+    if(RAYDAR_E2E)
+      list(APPEND e2e_${stem} ${src})
+      list(APPEND e2e_stems ${stem})
     endif()
+  else()
+    list(APPEND unit_${module} ${src})
+    list(APPEND unit_modules ${module})
   endif()
-  add_executable(test_${stem} ${src})
-  target_link_libraries(test_${stem} PRIVATE ${RAYDAR_TEST_LIB_${module}} GTest::gtest GTest::gtest_main GTest::gmock)
-  target_compile_definitions(test_${stem} PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+endforeach()
+list(REMOVE_DUPLICATES unit_modules)
+
+# One test executable: `name` from `sources`, linked with `module`'s layer; its tests discovered into
+# ctest with `label` (and the shared runs' fixture when it reads them).
+function(raydar_test_executable name module label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ${RAYDAR_TEST_LIB_${module}} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE RAYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              RAYDAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set(fixture "")
+  string(REGEX REPLACE "^test_" "" stem ${name})
   if(stem IN_LIST RAYDAR_SHARED_RUN_READERS)
     set(fixture FIXTURES_REQUIRED e2e_shared_runs)
   endif()
-  gtest_discover_tests(test_${stem} PROPERTIES LABELS ${label} ${fixture} DISCOVERY_TIMEOUT 120)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${fixture} DISCOVERY_TIMEOUT 120)
+endfunction()
+
+foreach(module ${unit_modules})
+  raydar_test_executable(test_${module} ${module} unit ${unit_${module}})
+endforeach()
+foreach(stem ${e2e_stems})
+  string(REGEX MATCH "^[a-z]+" module ${stem})
+  raydar_test_executable(test_${stem} ${module} e2e ${e2e_${stem}})
 endforeach()
 
 if(RAYDAR_BUILD_BENCH)

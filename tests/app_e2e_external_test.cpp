@@ -46,7 +46,7 @@ Ran run_raydar(const fs::path& dir, std::vector<std::string> args) {
   return {rc, slurp(log)};
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using ::raydar::testing::has;
 
 // A file `name` inside a hidden temporary folder of `dir` (a staging folder .OUT.tmp-PID@HOST).
 bool in_a_staging_folder(const fs::path& dir, const fs::path& name) {

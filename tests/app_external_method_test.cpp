@@ -9,13 +9,14 @@
 #include "app/process.hpp"
 #include "app/scenario.hpp"
 #include "sim/error.hpp"
+#include "tests/support/common.hpp"
 
 namespace fs = std::filesystem;
 using namespace raydar;
 
 namespace {
 
-const fs::path kSrc = RAYDAR_SOURCE_DIR;
+using ::raydar::testing::kSrc;
 
 // tests/data/tiny.yaml with `methods:` replaced by `methods_yaml`, in a fresh folder.
 fs::path tiny_with_methods(const std::string& name, const std::string& methods_yaml) {
@@ -37,7 +38,7 @@ std::string load_error(const std::string& name, const std::string& methods_yaml)
   return "";
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using ::raydar::testing::has;
 
 ExternalMethod method(const std::string& command, bool shell = false) {
   ExternalMethod m;

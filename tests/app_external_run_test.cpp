@@ -19,6 +19,7 @@
 #include "app/process.hpp"
 #include "tests/support/process_state.hpp"
 #include "sim/error.hpp"
+#include "tests/support/common.hpp"
 
 namespace fs = std::filesystem;
 using namespace raydar;
@@ -32,7 +33,7 @@ fs::path scratch(const std::string& name) {
   return d;
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using ::raydar::testing::has;
 
 ExternalMethod method(const std::string& id, const std::string& command, ExternalMethod::Input input,
                       const fs::path& workdir, double timeout_s = 30.0) {

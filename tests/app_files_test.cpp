@@ -15,6 +15,7 @@
 
 #include "app/cli/verbs.hpp"
 #include "sim/error.hpp"
+#include "tests/support/cli_run.hpp"
 
 namespace raydar {
 namespace {
@@ -52,12 +53,7 @@ void in_folder(const fs::path& dir, F body) {
   fs::current_path(before);
 }
 
-int cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "raydar");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  return cli::run(static_cast<int>(argv.size()), argv.data());
-}
+using ::raydar::testing::raydar_cli;
 
 TEST(StagingDir, CommitRenamesTheTemporarySiblingIntoPlace) {
   const fs::path root = fresh("commit"), out = root / "out";
@@ -142,8 +138,8 @@ TEST(WorldVerb, DotWithForceDeletesNothingAndNamesOut) {
   touch(root / "keep.txt");
   std::ofstream(root / "s.yaml") << "name: dot\nseed: 1\nworld: { kind: box, length_m: 12 }\n";
   in_folder(root, [&] {
-    EXPECT_EQ(cli({"world", "s.yaml", "-o", ".", "--force", "--no-preview"}), 2);
-    EXPECT_EQ(cli({"drive", "s.yaml", "-o", ".", "--force", "--no-plot"}), 2);
+    EXPECT_EQ(raydar_cli({"world", "s.yaml", "-o", ".", "--force", "--no-preview"}).rc, 2);
+    EXPECT_EQ(raydar_cli({"drive", "s.yaml", "-o", ".", "--force", "--no-plot"}).rc, 2);
   });
   EXPECT_TRUE(fs::is_regular_file(root / "keep.txt"));
   EXPECT_TRUE(fs::is_regular_file(root / "s.yaml"));
@@ -171,7 +167,7 @@ TEST(WriteFileAtomic, RefusesAFolderOrFifoTargetAndLeavesItAlone) {
   // The eval verb goes through it: exit 1, the folder stays a folder.
   std::ofstream(root / "t.tum") << "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n";
   const std::string tum = (root / "t.tum").string();
-  EXPECT_EQ(cli({"eval", tum, tum, "--json", (root / "dir").string()}), 1);
+  EXPECT_EQ(raydar_cli({"eval", tum, tum, "--json", (root / "dir").string()}).rc, 1);
   EXPECT_TRUE(fs::is_directory(root / "dir"));
   EXPECT_EQ(hidden_entries(root), 0u);
 }

@@ -13,13 +13,14 @@
 #include "sim/tum.hpp"
 #include "tests/support/cli_run.hpp"
 #include "tests/support/recording_streams.hpp"
+#include "tests/support/common.hpp"
 
 namespace fs = std::filesystem;
 using namespace raydar;
 
 namespace {
 
-const fs::path kSrc = RAYDAR_SOURCE_DIR;
+using ::raydar::testing::kSrc;
 
 using Result = raydar::testing::CliResult;
 using raydar::testing::raydar_cli;

@@ -237,9 +237,9 @@ TEST(ReportVerb, NoPlotsWritesSummaryAndHtmlAndMissingMetricsExitsOne) {
   TempDir empty("_empty");
   std::string missing = (empty.path / "nothing").string();
   const char* argv[] = {"raydar", "report", missing.c_str(), "--no-plots"};
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   EXPECT_EQ(cli::run(4, const_cast<char**>(argv)), 1);
-  const std::string err = testing::internal::GetCapturedStderr();
+  const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_TRUE(contains(err, "raydar: error: " + missing + ": not a directory")) << err;
 }
 

@@ -12,16 +12,17 @@
 #include "app/process.hpp"
 #include "app/sweep/sweep.hpp"
 #include "sim/error.hpp"
+#include "tests/support/common.hpp"
 
 namespace fs = std::filesystem;
 using raydar::load_sweep;
 
 namespace {
 
-const fs::path kSrc = RAYDAR_SOURCE_DIR;
+using ::raydar::testing::kSrc;
 
 // A folder holding tests/data/tiny.yaml, removed first if left from an earlier run.
-fs::path scratch(const std::string& name) {
+fs::path tiny_folder(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("raydar_sweep_checks_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
@@ -61,13 +62,13 @@ std::string load_error(const fs::path& dir, const std::string& body) {
   return error_of([&] { load_sweep(f); });
 }
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using ::raydar::testing::has;
 
 }  // namespace
 
 TEST(SweepChecks, ANameOutsideTheSafeSetIsRefusedNamingTheFileLineAndKey) {
   // A newline in the name used to reach sweep.sbatch, where the next line ran as a command.
-  const fs::path dir = scratch("name");
+  const fs::path dir = tiny_folder("name");
   for (const std::string& name : std::vector<std::string>{"\"a\\ntouch X\"", "'x y'", "../x", "'$(touch X)'", "-rf",
                                                           ".hidden", "a/b", "'a;b'", std::string(65, 'n')}) {
     const std::string e = load_error(dir, "name: " + name + "\nbase: tiny.yaml\nseeds: 1\n" + kAxis);
@@ -85,7 +86,7 @@ TEST(SweepChecks, ANameOutsideTheSafeSetIsRefusedNamingTheFileLineAndKey) {
 // Found by libFuzzer: a base name longer than the system allows made fs::exists throw
 // std::filesystem::error (no key named, outside raydar's errors); a base that is a folder passed.
 TEST(SweepChecks, ABaseThatIsNotAReadableScenarioFileIsRefusedNamingTheKey) {
-  const fs::path dir = scratch("base");
+  const fs::path dir = tiny_folder("base");
   fs::create_directories(dir / "folder.yaml");
   for (const std::string& base : {std::string(5000, 'a'), std::string("folder.yaml"), std::string("absent.yaml")}) {
     const std::string e = load_error(dir, "name: s\nbase: " + base + "\nseeds: 1\n" + kAxis);
@@ -95,7 +96,7 @@ TEST(SweepChecks, ABaseThatIsNotAReadableScenarioFileIsRefusedNamingTheKey) {
 }
 
 TEST(SweepChecks, SeedsOutsideUint64AreRefusedNotRunAsSeedZero) {
-  const fs::path dir = scratch("seeds");
+  const fs::path dir = tiny_folder("seeds");
   for (const std::string bad : {"1e300", "18446744073709551616", "1e19", "-1", "3.5", "nan"}) {
     const std::string e = load_error(dir, "name: s\nbase: tiny.yaml\nseeds: [1, " + bad + "]\n" + kAxis);
     EXPECT_TRUE(has(e, "s.yaml:3: seeds: expected a list of non-negative integers")) << bad << ": " << e;
@@ -106,7 +107,7 @@ TEST(SweepChecks, SeedsOutsideUint64AreRefusedNotRunAsSeedZero) {
 }
 
 TEST(SweepChecks, DuplicateSeedsValuesAndKeysAreRefusedAtLoadNotAtRunTime) {
-  const fs::path dir = scratch("dup");
+  const fs::path dir = tiny_folder("dup");
   const std::string head = "name: s\nbase: tiny.yaml\n";
   EXPECT_TRUE(has(load_error(dir, head + "seeds: [1, 2, 1]\n" + kAxis), "s.yaml:3: seeds: seed \"1\" is listed twice"));
   const std::string one = head + "seeds: 1\naxes:\n  - key: radar.latency_s\n";
@@ -130,7 +131,7 @@ TEST(SweepChecks, DuplicateSeedsValuesAndKeysAreRefusedAtLoadNotAtRunTime) {
 
 TEST(SweepChecks, UnknownMetricPathsAreRefusedListingTheAllowedOnes) {
   // They used to give empty columns in results.csv.
-  const fs::path dir = scratch("metrics");
+  const fs::path dir = tiny_folder("metrics");
   const std::string head = "name: s\nbase: tiny.yaml\nseeds: 1\n" + kAxis;
   const std::string e = load_error(dir, head + "metrics: [final_drift_pct, ape_trans_m.rmsee]\n");
   EXPECT_TRUE(has(e, "s.yaml:7: metrics: unknown metric path \"ape_trans_m.rmsee\"")) << e;
@@ -147,7 +148,7 @@ TEST(SweepChecks, UnknownMetricPathsAreRefusedListingTheAllowedOnes) {
 
 TEST(SweepChecks, ASweepAboveTheRunLimitIsRefusedBeforeAnythingIsExpanded) {
   // A 10^8-point grid used to be validated for half an hour; 10^8 x 10^5 ended in bad_alloc.
-  const fs::path dir = scratch("limit");
+  const fs::path dir = tiny_folder("limit");
   std::string huge = "name: s\nbase: tiny.yaml\nseeds: 100000\naxes:\n";
   for (const char* k :
        {"radar.latency_s", "radar.doppler_sigma_mps", "imu.latency_s", "imu.stamp_offset_s", "radar.rate_hz"})
@@ -170,7 +171,7 @@ TEST(SweepChecks, ASweepAboveTheRunLimitIsRefusedBeforeAnythingIsExpanded) {
 
 TEST(SweepChecks, ABadCombinationOfTwoAxesOfOneSectionIsFoundAtLoad) {
   // Each value alone is valid (with the other axis at its first value); together they are not.
-  const fs::path dir = scratch("combination");
+  const fs::path dir = tiny_folder("combination");
   const std::string e =
       load_error(dir,
                  "name: s\nbase: tiny.yaml\nseeds: 1\naxes:\n  - key: odometry.icp.preprocess.min_range_m\n"
@@ -203,7 +204,7 @@ raydar::SweepPlan tiny_plan(const fs::path& dir) {
 
 TEST(SweepChecks, SbatchScriptGivesTheRaydarExecutableExactlyTheOutPath) {
   // OUT used to be unquoted on the script's exec line: `$(...)` ran and a space split it.
-  const fs::path dir = scratch("sbatch");
+  const fs::path dir = tiny_folder("sbatch");
   const fs::path out = dir / "o u t $(touch X);'q' `touch Y`";
   const fs::path exe = fake_program(dir / "bin dir $(touch Z)" / "raydar", dir / "argv", "");
   raydar::SweepOptions opt;
@@ -228,7 +229,7 @@ TEST(SweepChecks, SbatchScriptGivesTheRaydarExecutableExactlyTheOutPath) {
 
 TEST(SweepChecks, ASlurmOutPathWithANewlineIsRefusedBeforeAnythingIsWritten) {
   // sbatch reads a directive from one line: the path could not be written into --output.
-  const fs::path dir = scratch("newline");
+  const fs::path dir = tiny_folder("newline");
   raydar::SweepOptions opt;
   opt.out = dir / "a\nb";
   opt.slurm = true;
@@ -241,7 +242,7 @@ TEST(SweepChecks, ASlurmOutPathWithANewlineIsRefusedBeforeAnythingIsWritten) {
 
 TEST(SweepChecks, SubmitPassesTheScriptToSbatchAsOneArgumentWithoutAShell) {
   // `popen("sbatch --parsable " + OUT)` ran `touch X` for this OUT.
-  const fs::path dir = scratch("submit");
+  const fs::path dir = tiny_folder("submit");
   const fs::path bin = dir / "bin";
   fake_program(bin / "sbatch", dir / "argv", "4711;cluster\n");
   const std::string path = getenv("PATH");
@@ -271,7 +272,7 @@ TEST(SweepChecks, SubmitPassesTheScriptToSbatchAsOneArgumentWithoutAShell) {
 TEST(SweepChecks, RunIndexRefusesAPlanWhoseRunDirLeavesOut) {
   // `--run-index` used to run with --force on OUT/runs/<dir> as plan.json named it: `../../x`
   // replaced a folder outside OUT.
-  const fs::path dir = scratch("runindex");
+  const fs::path dir = tiny_folder("runindex");
   const fs::path out = dir / "out";
   raydar::SweepOptions opt;
   opt.out = out;

@@ -15,14 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "raydar");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  return cli::run(static_cast<int>(argv.size()), argv.data());
-}
+using ::raydar::testing::raydar_cli;
 
-fs::path scenario(const std::string& name, const std::string& world) {
+fs::path world_scenario(const std::string& name, const std::string& world) {
   const fs::path p = fs::path(::testing::TempDir()) / name;
   std::ofstream(p) << "name: t\nseed: 3\nworld: " << world << "\n";
   return p;
@@ -31,8 +26,8 @@ fs::path scenario(const std::string& name, const std::string& world) {
 TEST(WorldVerb, WritesMeshRouteMaterialsSummaryAndPreviews) {
   const fs::path out = fs::path(::testing::TempDir()) / "world_verb_box";
   fs::remove_all(out);
-  const fs::path sc = scenario("world_verb_box.yaml", "{ kind: box, length_m: 12 }");
-  ASSERT_EQ(cli({"world", sc.string(), "-o", out.string(), "--width", "160"}), 0);
+  const fs::path sc = world_scenario("world_verb_box.yaml", "{ kind: box, length_m: 12 }");
+  ASSERT_EQ(raydar_cli({"world", sc.string(), "-o", out.string(), "--width", "160"}).rc, 0);
   for (const char* f : {"mesh.ply", "route.csv", "materials.csv", "world.json", "preview_top.png", "preview_start.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_FALSE(fs::exists(out.string() + ".tmp-world"));
@@ -51,8 +46,8 @@ TEST(WorldVerb, WritesMeshRouteMaterialsSummaryAndPreviews) {
   png_image_free(&img);
 
   // Existing output: refused without --force, replaced with it.
-  EXPECT_EQ(cli({"world", sc.string(), "-o", out.string(), "--no-preview"}), 2);
-  EXPECT_EQ(cli({"world", sc.string(), "-o", out.string(), "--no-preview", "--force"}), 0);
+  EXPECT_EQ(raydar_cli({"world", sc.string(), "-o", out.string(), "--no-preview"}).rc, 2);
+  EXPECT_EQ(raydar_cli({"world", sc.string(), "-o", out.string(), "--no-preview", "--force"}).rc, 0);
   EXPECT_FALSE(fs::exists(out / "preview_top.png"));
   fs::remove_all(out);
 }
@@ -60,8 +55,8 @@ TEST(WorldVerb, WritesMeshRouteMaterialsSummaryAndPreviews) {
 TEST(WorldVerb, BadParameterExitsWithUsageErrorAndWritesNothing) {
   const fs::path out = fs::path(::testing::TempDir()) / "world_verb_bad";
   fs::remove_all(out);
-  const fs::path sc = scenario("world_verb_bad.yaml", "{ kind: box, floor_material: lava }");
-  EXPECT_EQ(cli({"world", sc.string(), "-o", out.string()}), 2);
+  const fs::path sc = world_scenario("world_verb_bad.yaml", "{ kind: box, floor_material: lava }");
+  EXPECT_EQ(raydar_cli({"world", sc.string(), "-o", out.string()}).rc, 2);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(out.string() + ".tmp-world"));
 }
@@ -86,7 +81,7 @@ TEST(WorldVerb, ChecksEveryScenarioKeyNotOnlyTheWorldsAndWritesNothingOnABadOne)
   };
   for (const auto& [world_and_more, key] : bad) {
     fs::remove_all(out);
-    const fs::path sc = scenario("world_verb_keys.yaml", world_and_more);
+    const fs::path sc = world_scenario("world_verb_keys.yaml", world_and_more);
     const testing::CliResult r = testing::raydar_cli({"world", sc.string(), "-o", out.string(), "--no-preview"});
     EXPECT_EQ(r.rc, 2) << world_and_more;
     EXPECT_NE(r.err.find(key), std::string::npos) << world_and_more << ": " << r.err;

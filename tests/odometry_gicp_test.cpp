@@ -10,11 +10,7 @@
 namespace raydar {
 namespace {
 
-synth::SequenceOptions biased_radar() {
-  synth::SequenceOptions o;
-  o.doppler_scale = 1.05;  // the IMU+Doppler prior alone drifts 5 % (odometry_icp_test)
-  return o;
-}
+using synth::biased_radar;
 
 // The 4DRadarSLAM setting: an Eagle-like radar (120° × 30°) and its published radar covariance
 // parameters (dist_var 0.86, azimuth 0.5°, elevation 1.0°), in a structured hall.

@@ -9,11 +9,7 @@
 namespace raydar {
 namespace {
 
-synth::SequenceOptions biased_radar() {
-  synth::SequenceOptions o;
-  o.doppler_scale = 1.05;  // the prior alone then drifts 5 % of the distance
-  return o;
-}
+using synth::biased_radar;
 
 TEST(IcpOdometry, PriorAloneDriftsWithTheDopplerScaleError) {
   ImuDoppler dr(ImuDopplerConfig{}, 1);

@@ -7,13 +7,13 @@
 namespace raydar {
 namespace {
 
-struct Stream {
+struct DopplerStream {
   synth::DriveScript script;
   Trajectory truth;
   Calibration calib = synth::default_calibration();
   std::vector<ImuSample> imu;
   std::vector<RadarScan> scans;
-  explicit Stream(double ahrs_yaw_offset = 0.0, int points = 200) {
+  explicit DopplerStream(double ahrs_yaw_offset = 0.0, int points = 200) {
     script.bump_amplitude_m = 0.08;
     script.roll_amplitude_rad = 0.03;
     truth = synth::make_drive(script);
@@ -57,7 +57,7 @@ Bound trapezoid_bound(const Trajectory& tr, const std::vector<OdometryEstimate>&
 // The standstill detection stays on: a still scan's refit (zero_velocity_refit) measures the creep at
 // the start of the ramp that REVE's v = 0 would hide (EgoVelocity.CreepingRadar…).
 TEST(ImuDoppler, IdealSensorsStayWithinConstantVelocityDiscretisationBound) {
-  const Stream s;
+  const DopplerStream s;
   ImuDoppler m{ImuDopplerConfig{}};
   const auto est = synth::replay(m, s.calib, s.imu, s.scans);
   ASSERT_EQ(est.size(), s.scans.size());
@@ -84,7 +84,7 @@ TEST(ImuDoppler, IdealSensorsStayWithinConstantVelocityDiscretisationBound) {
 }
 
 TEST(ImuDoppler, TrapezoidIntegrationStaysWithinTrapezoidBound) {
-  const Stream s;
+  const DopplerStream s;
   ImuDopplerConfig cfg;
   cfg.integration = ImuDopplerConfig::Integration::kTrapezoid;
   ImuDoppler m(cfg);
@@ -99,7 +99,7 @@ TEST(ImuDoppler, TrapezoidIntegrationStaysWithinTrapezoidBound) {
 
 TEST(ImuDoppler, WorldFrameIsTheAhrsNavigationFrame) {
   const double yaw = 0.7;
-  const Stream s(yaw);
+  const DopplerStream s(yaw);
   ImuDoppler m;
   const auto est = synth::replay(m, s.calib, s.imu, s.scans);
   const Quat q_W_N(Eigen::AngleAxisd(-yaw, Vec3::UnitZ()));
@@ -114,7 +114,7 @@ TEST(ImuDoppler, WorldFrameIsTheAhrsNavigationFrame) {
 }
 
 TEST(ImuDoppler, ScanWithTooFewPointsHoldsVelocityAndIsMarkedStale) {
-  Stream s;
+  DopplerStream s;
   ImuDoppler ref;
   const auto good = synth::replay(ref, s.calib, s.imu, s.scans);
   const std::size_t bad = s.scans.size() / 2;
@@ -135,7 +135,7 @@ TEST(ImuDoppler, ScanWithTooFewPointsHoldsVelocityAndIsMarkedStale) {
 }
 
 TEST(ImuDoppler, IncrementBetweenScansMatchesTruthIncrement) {
-  const Stream s;
+  const DopplerStream s;
   ImuDoppler m;
   const auto est = synth::replay(m, s.calib, s.imu, s.scans);
   ASSERT_TRUE(m.pose().has_value());
@@ -152,7 +152,7 @@ TEST(ImuDoppler, IncrementBetweenScansMatchesTruthIncrement) {
 }
 
 TEST(ImuDoppler, NoEstimateBeforeTheFirstAhrsSample) {
-  const Stream s;
+  const DopplerStream s;
   ImuDoppler m;
   m.set_calibration(s.calib);
   EXPECT_FALSE(m.add_radar(s.scans.front()).has_value());
@@ -165,7 +165,7 @@ namespace raydar {
 namespace {
 
 TEST(ImuDoppler, WithoutAhrsOutputIntegratesTheGyro) {
-  Stream s;
+  DopplerStream s;
   for (ImuSample& m : s.imu) m.has_orientation = false;
   ImuDoppler m;
   const auto est = synth::replay(m, s.calib, s.imu, s.scans);

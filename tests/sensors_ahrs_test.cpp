@@ -15,17 +15,11 @@ namespace raydar {
 namespace {
 
 
-ImuConfig preset_config(const std::string& name) {
-  const Config cfg = Config::from_string("imu: {preset: " + name + "}", "test.yaml");
-  return parse_imu_config(cfg.root().section_with_preset("imu", "imu"));
-}
+using test::preset_config;
 
 Iso3 rig_mount() { return make_iso(test::euler_zyx(0.02, -0.01, 0.015), Vec3(0.6, 0.2, 1.1)); }
 
-const Trajectory& drive_300s() {
-  static const Trajectory t = test::curvy_drive(300.0);
-  return t;
-}
+using test::drive_300s;
 
 const Trajectory& mine_300s() {
   static const Trajectory t = test::mine_drive(300.0);

@@ -13,7 +13,7 @@ namespace raydar {
 namespace {
 
 
-ImuConfig parse(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+ImuConfig parse_imu(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
   const Config cfg = Config::from_string(yaml, "scenario.yaml", overrides);
   ImuConfig c = parse_imu_config(cfg.root().section_with_preset("imu", "imu"));
   cfg.check_unused();  // every key of the section was read
@@ -22,7 +22,7 @@ ImuConfig parse(const std::string& yaml, const std::vector<std::string>& overrid
 
 std::string error_of(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
   try {
-    parse(yaml, overrides);
+    parse_imu(yaml, overrides);
   } catch (const UsageError& e) {
     return e.what();
   }
@@ -30,7 +30,7 @@ std::string error_of(const std::string& yaml, const std::vector<std::string>& ov
 }
 
 TEST(ImuPresets, XsensPresetCarriesTheDatasheetNumbers) {
-  const ImuConfig c = parse("imu: {preset: xsens_mti30}");
+  const ImuConfig c = parse_imu("imu: {preset: xsens_mti30}");
   EXPECT_EQ(c.preset, "xsens_mti30");
   EXPECT_DOUBLE_EQ(c.rate_hz, 400.0);
   EXPECT_NEAR(c.gyro.noise_density, 0.03 * kDeg, 1e-7);   // 0.03 °/s/√Hz
@@ -44,7 +44,7 @@ TEST(ImuPresets, XsensPresetCarriesTheDatasheetNumbers) {
 }
 
 TEST(ImuPresets, IdealPresetHasNoErrorTerm) {
-  const ImuConfig c = parse("imu: {preset: ideal}");
+  const ImuConfig c = parse_imu("imu: {preset: ideal}");
   for (const ImuTriadErrors* t : {&c.gyro, &c.accel}) {
     EXPECT_EQ(t->noise_density, 0.0);
     EXPECT_EQ(t->random_walk, 0.0);
@@ -82,13 +82,13 @@ TEST(ImuPresets, EveryPresetParsesAndDefinesTheSameKeys) {
   EXPECT_GT(ref.size(), 40u);
   for (const auto& n : names) {
     EXPECT_EQ(key_tree(*preset_text("imu", n)), ref) << n;
-    const ImuConfig c = parse("imu: {preset: " + n + "}");
+    const ImuConfig c = parse_imu("imu: {preset: " + n + "}");
     EXPECT_NO_THROW(ImuSimulator(c, Iso3::Identity(), 1)) << n;
   }
 }
 
 TEST(ImuPresets, OverridesReplacePresetValues) {
-  const ImuConfig c = parse("imu:\n  preset: xsens_mti30\n  ahrs: {mode: filter}\n",
+  const ImuConfig c = parse_imu("imu:\n  preset: xsens_mti30\n  ahrs: {mode: filter}\n",
                             {"imu.gyro.noise_density_rps_rthz=1e-3", "imu.accel.turn_on_bias_mps2=[0.1, 0.2, 0.3]",
                              "imu.ahrs.emulated.tilt_sigma_deg=1.5", "imu.rate_hz=200"});
   EXPECT_EQ(c.gyro.noise_density, 1e-3);

@@ -18,20 +18,14 @@ using test::sensor_truth;
 using test::static_pose;
 using test::strapdown;
 
-ImuConfig preset_config(const std::string& name) {
-  const Config cfg = Config::from_string("imu: {preset: " + name + "}", "test.yaml");
-  return parse_imu_config(cfg.root().section_with_preset("imu", "imu"));
-}
+using test::preset_config;
 
 // A mount with a lever arm and a rotation, so that both enter every check.
 Iso3 test_mount() {
   return make_iso(euler_zyx(0.4, -0.2, 2.9), Vec3(0.8, -0.35, 1.2));
 }
 
-const Trajectory& drive_300s() {
-  static const Trajectory t = curvy_drive(300.0);
-  return t;
-}
+using test::drive_300s;
 
 double position_error_after_strapdown(const Trajectory& tr, const Iso3& T_B_S, double rate_hz, double duration_s) {
   ImuConfig cfg = preset_config("ideal");

@@ -37,13 +37,13 @@ RadarConfig quiet() {
   return c;
 }
 
-struct Room {
+struct NoiseRoom {
   World world = box_room(20, 10, 6);
   Trajectory traj = constant_motion(Vec3(3, 4, 1.2), Vec3(4.0, 1.5, 0.2), 0.1, 0.4);
   Iso3 T_B_R = mount(Vec3(0.6, 0.2, 0.9), 0.05, -0.1);
 };
 
-std::vector<RadarScan> scans(const RadarConfig& cfg, const Room& room, int n, std::uint64_t seed = 11) {
+std::vector<RadarScan> scans(const RadarConfig& cfg, const NoiseRoom& room, int n, std::uint64_t seed = 11) {
   const RadarModel radar(cfg, room.world, room.T_B_R);
   std::vector<RadarScan> out;
   for (int k = 0; k < n; ++k) {
@@ -80,7 +80,7 @@ Moments residual_moments(const std::vector<RadarScan>& clean, const std::vector<
 }  // namespace
 
 TEST(RadarNoise, DopplerResidualHasTheConfiguredSigma) {
-  const Room room;
+  const NoiseRoom room;
   const RadarConfig clean = quiet();
   RadarConfig noisy = clean;
   noisy.doppler_noise = true;
@@ -93,7 +93,7 @@ TEST(RadarNoise, DopplerResidualHasTheConfiguredSigma) {
 }
 
 TEST(RadarNoise, RangeResidualHasTheConfiguredSigma) {
-  const Room room;
+  const NoiseRoom room;
   const RadarConfig clean = quiet();
   RadarConfig noisy = clean;
   noisy.range_noise = true;
@@ -106,7 +106,7 @@ TEST(RadarNoise, RangeResidualHasTheConfiguredSigma) {
 }
 
 TEST(RadarNoise, AngleResidualsFollowTheSnrDependentSigmaAndElevationIsNoisier) {
-  const Room room;
+  const NoiseRoom room;
   const RadarConfig clean = quiet();
   RadarConfig noisy = clean;
   noisy.angle_noise = true;
@@ -142,7 +142,7 @@ TEST(RadarNoise, AngleResidualsFollowTheSnrDependentSigmaAndElevationIsNoisier) 
 }
 
 TEST(RadarNoise, SnrResidualHasTheConfiguredSigma) {
-  const Room room;
+  const NoiseRoom room;
   const RadarConfig clean = quiet();
   RadarConfig noisy = clean;
   noisy.snr_noise = true;
@@ -161,7 +161,7 @@ TEST(RadarNoise, QuantisationAndWrappingFoldDopplerOntoTheGrid) {
   EXPECT_DOUBLE_EQ(wrap_doppler(3.0, 20.0), 3.0);
 
   // A fast ego (28 m/s) makes |Doppler| exceed v_max = 20 m/s; the reported values fold.
-  Room room;
+  NoiseRoom room;
   room.world = box_room(80, 20, 6);
   room.traj = constant_motion(Vec3(3, 10, 1.2), Vec3(28.0, 0.0, 0.0), 0.0, 0.0);
   RadarConfig cfg = quiet();
@@ -181,7 +181,7 @@ TEST(RadarNoise, QuantisationAndWrappingFoldDopplerOntoTheGrid) {
 }
 
 TEST(RadarClutter, FalseAlarmCountMatchesPfaTimesCells) {
-  const Room room;
+  const NoiseRoom room;
   RadarConfig cfg = quiet();
   cfg.detection_model = "swerling1";
   cfg.false_alarm_probability = 1e-3;
@@ -206,7 +206,7 @@ TEST(RadarClutter, FalseAlarmCountMatchesPfaTimesCells) {
 }
 
 TEST(RadarClutter, NoClutterWhenSwitchedOff) {
-  const Room room;
+  const NoiseRoom room;
   RadarConfig cfg = quiet();
   cfg.false_alarm_probability = 1e-3;
   cfg.clutter = false;
@@ -216,8 +216,8 @@ TEST(RadarClutter, NoClutterWhenSwitchedOff) {
 
 namespace {
 // The room's front wall (+x face, index 1) is a mirror (material 1 with specular fraction s).
-Room mirror_room(double s) {
-  Room room;
+NoiseRoom mirror_room(double s) {
+  NoiseRoom room;
   room.world = World{};
   room.world.kind = "box";
   room.world.materials = {material("wall", -10.0, 1.5, 0.0), material("mirror", -5.0, 3.0, s)};
@@ -237,7 +237,7 @@ RadarConfig ghost_config() {
 }  // namespace
 
 TEST(RadarGhosts, GhostsAreMirrorImagesWithStaticDoppler) {
-  const Room room = mirror_room(0.8);
+  const NoiseRoom room = mirror_room(0.8);
   const RadarConfig cfg = ghost_config();
   const RadarModel radar(cfg, room.world, room.T_B_R);
   Rng rng = Rng::stream(5, "radar").child(0);
@@ -270,7 +270,7 @@ TEST(RadarGhosts, GhostPowerScalesWithTheSquareOfTheSpecularFraction) {
   // (0.8 vs 0.4): the double bounce gives s², i.e. 20·log10(2) dB more. Bins that also hold a
   // direct return (from a side wall at the same range) mix powers; they are the exception.
   auto ghosts = [](double s) {
-    const Room room = mirror_room(s);
+    const NoiseRoom room = mirror_room(s);
     const RadarModel radar(ghost_config(), room.world, room.T_B_R);
     Rng rng = Rng::stream(5, "radar").child(0);
     const RadarScan scan = radar.simulate_scan(room.traj, 0, 1.0, rng);
@@ -296,7 +296,7 @@ TEST(RadarGhosts, GhostPowerScalesWithTheSquareOfTheSpecularFraction) {
 }
 
 TEST(RadarGhosts, OnlySpecularEnoughMaterialsCastGhosts) {
-  const Room room = mirror_room(0.8);
+  const NoiseRoom room = mirror_room(0.8);
   RadarConfig cfg = ghost_config();
   cfg.ghost_min_specular_fraction = 0.9;
   const RadarModel radar(cfg, room.world, room.T_B_R);
@@ -308,7 +308,7 @@ TEST(RadarGhosts, OnlySpecularEnoughMaterialsCastGhosts) {
 }
 
 TEST(RadarSidelobes, StrongReturnsLeakAtTheSidelobeLevel) {
-  const Room room;
+  const NoiseRoom room;
   RadarConfig cfg = quiet();
   cfg.sidelobes = true;
   cfg.sidelobe_level_db = -25.0;

@@ -15,7 +15,7 @@
 namespace raydar {
 namespace {
 
-SensorTiming parse(const std::string& yaml, const SensorTiming& defaults = {}) {
+SensorTiming parse_timing(const std::string& yaml, const SensorTiming& defaults = {}) {
   const Config cfg = Config::from_string(yaml, "timing.yaml");
   const SensorTiming t = parse_sensor_timing(cfg.root().section("radar"), defaults);
   cfg.check_unused();  // the parser reads exactly its three keys
@@ -34,7 +34,7 @@ std::string error_of(F&& f) {
 }
 
 std::string parse_error(const std::string& yaml) {
-  return error_of([&] { parse(yaml); });
+  return error_of([&] { parse_timing(yaml); });
 }
 
 std::string validate_error(const SensorTiming& t, const char* sensor) {
@@ -43,25 +43,25 @@ std::string validate_error(const SensorTiming& t, const char* sensor) {
 
 TEST(SensorTimingParse, AbsentKeysKeepTheDefaults) {
   const SensorTiming d{.stamp_offset_s = -0.25, .stamp_jitter_sigma_s = 0.5, .latency_s = 2.0};
-  const SensorTiming t = parse("radar: {}\n", d);
+  const SensorTiming t = parse_timing("radar: {}\n", d);
   EXPECT_EQ(t.stamp_offset_s, -0.25);
   EXPECT_EQ(t.stamp_jitter_sigma_s, 0.5);
   EXPECT_EQ(t.latency_s, 2.0);
 }
 
 TEST(SensorTimingParse, ReadsTheThreeKeys) {
-  const SensorTiming t = parse("radar:\n  stamp_offset_s: -0.017\n  stamp_jitter_sigma_s: 0.002\n  latency_s: 0.123\n");
+  const SensorTiming t = parse_timing("radar:\n  stamp_offset_s: -0.017\n  stamp_jitter_sigma_s: 0.002\n  latency_s: 0.123\n");
   EXPECT_EQ(t.stamp_offset_s, -0.017);
   EXPECT_EQ(t.stamp_jitter_sigma_s, 0.002);
   EXPECT_EQ(t.latency_s, 0.123);
 }
 
 TEST(SensorTimingParse, LimitsAreInclusive) {
-  const SensorTiming t = parse("radar:\n  stamp_offset_s: -10\n  stamp_jitter_sigma_s: 1\n  latency_s: 10\n");
+  const SensorTiming t = parse_timing("radar:\n  stamp_offset_s: -10\n  stamp_jitter_sigma_s: 1\n  latency_s: 10\n");
   EXPECT_EQ(t.stamp_offset_s, -kMaxStampOffsetS);
   EXPECT_EQ(t.stamp_jitter_sigma_s, kMaxStampJitterSigmaS);
   EXPECT_EQ(t.latency_s, kMaxLatencyS);
-  EXPECT_EQ(parse("radar: {stamp_offset_s: 10}\n").stamp_offset_s, 10.0);
+  EXPECT_EQ(parse_timing("radar: {stamp_offset_s: 10}\n").stamp_offset_s, 10.0);
 }
 
 TEST(SensorTimingParse, ErrorNamesFileLineKeyAndTheAllowedInterval) {

@@ -3,19 +3,17 @@
 #include <gtest/gtest.h>
 
 #include "sim/config.hpp"
+#include "tests/support/world_yaml.hpp"
 #include "worlds/world_config.hpp"
 
 namespace raydar {
 namespace {
 
-World from_yaml(const std::string& yaml, std::uint64_t seed = 1) {
-  const Config cfg = Config::from_string(yaml, "test.yaml");
-  return make_world(cfg.root().section("world"), seed);
-}
+using ::raydar::testing::world_from_yaml;
 
 std::string error_of(const std::string& yaml) {
   try {
-    from_yaml(yaml);
+    world_from_yaml(yaml);
   } catch (const UsageError& e) {
     return e.what();
   }
@@ -23,16 +21,16 @@ std::string error_of(const std::string& yaml) {
 }
 
 TEST(WorldConfig, BoxKindReadsItsSizeAndMaterials) {
-  const World w = from_yaml("world: { kind: box, length_m: 12, width_m: 6, height_m: 3, floor_material: asphalt }\n");
+  const World w = world_from_yaml("world: { kind: box, length_m: 12, width_m: 6, height_m: 3, floor_material: asphalt }\n");
   EXPECT_EQ(w.kind, "box");
   EXPECT_NEAR(w.route.length_m(), 12.0 - 2 * 2.0, 1e-9);
   EXPECT_EQ(w.materials[w.mesh.material.front()].name, "asphalt");
 }
 
 TEST(WorldConfig, ShortVariantsAreShort) {
-  EXPECT_NEAR(from_yaml("world: { kind: mine, variant: short, rock_bolts: false }\n").route.length_m(), 400.0, 1.0);
-  EXPECT_NEAR(from_yaml("world: { kind: forest, variant: short }\n").route.length_m(), 400.0, 2.0);
-  const World park = from_yaml("world: { kind: carpark, variant: short }\n");
+  EXPECT_NEAR(world_from_yaml("world: { kind: mine, variant: short, rock_bolts: false }\n").route.length_m(), 400.0, 1.0);
+  EXPECT_NEAR(world_from_yaml("world: { kind: forest, variant: short }\n").route.length_m(), 400.0, 2.0);
+  const World park = world_from_yaml("world: { kind: carpark, variant: short }\n");
   EXPECT_LT(park.route.length_m(), 200.0);
   EXPECT_GT(park.route.length_m(), 150.0);
 }

@@ -11,15 +11,13 @@
 #include "worlds/materials.hpp"
 #include "worlds/mesh_builder.hpp"
 #include "worlds/traffic.hpp"
+#include "tests/support/world_yaml.hpp"
 #include "worlds/world_config.hpp"
 
 namespace raydar {
 namespace {
 
-World from_yaml(const std::string& yaml, std::uint64_t seed = 1) {
-  const Config cfg = Config::from_string(yaml, "test.yaml");
-  return make_world(cfg.root().section("world"), seed);
-}
+using ::raydar::testing::world_from_yaml;
 
 const char* kMine = "world: { kind: mine, variant: short, traffic: { loaders: 2, pickups: 2, persons: 3 } }\n";
 const char* kForest = "world: { kind: forest, variant: short, traffic: { loaders: 1, pickups: 1, persons: 2 } }\n";
@@ -27,7 +25,7 @@ const char* kForest = "world: { kind: forest, variant: short, traffic: { loaders
 struct Site {
   World world;
   test::RayCaster caster{world.mesh};
-  explicit Site(const char* yaml) : world(from_yaml(yaml)) {}
+  explicit Site(const char* yaml) : world(world_from_yaml(yaml)) {}
 };
 
 const Site& mine() {
@@ -150,9 +148,9 @@ TEST(Traffic, MineActorsStayInsideTheTunnels) { expect_clear_of_the_world(mine()
 TEST(Traffic, ForestActorsMissTheYardsBuildingsAndContainers) { expect_clear_of_the_world(forest()); }
 
 TEST(Traffic, SameSeedSameTrafficOtherSeedOtherTraffic) {
-  const World again = from_yaml(kMine);
+  const World again = world_from_yaml(kMine);
   EXPECT_EQ(world_hash(again), world_hash(mine().world));
-  const World other = from_yaml(kMine, 2);
+  const World other = world_from_yaml(kMine, 2);
   EXPECT_NE(world_hash(other), world_hash(mine().world));
 }
 
@@ -161,7 +159,7 @@ TEST(Traffic, SameSeedSameTrafficOtherSeedOtherTraffic) {
 TEST(Traffic, TrafficLeavesTheStaticWorldAndTheRouteAsTheyAre) {
   for (const auto& [plain, site] : {std::pair{"world: { kind: mine, variant: short }\n", &mine()},
                                     {"world: { kind: forest, variant: short }\n", &forest()}}) {
-    World w = from_yaml(plain);
+    World w = world_from_yaml(plain);
     EXPECT_TRUE(w.actors.empty());
     w.actors = site->world.actors;
     EXPECT_EQ(world_hash(w), world_hash(site->world));
@@ -181,7 +179,7 @@ double path_distance(const Vec3& q, const std::vector<Vec3>& path) {
 TEST(Traffic, AUserLaneCarriesItsActorAlongItsPathEndToEnd) {
   const std::vector<Vec3> loader_path = {{-20, 10, 0}, {20, 10, 0}};
   const std::vector<Vec3> person_path = {{-10, -6, 0}, {0, -6, 0}, {0, -12, 0}};
-  const World w = from_yaml(
+  const World w = world_from_yaml(
       "world:\n  kind: box\n  length_m: 60\n  width_m: 30\n  traffic:\n    lanes:\n"
       "      - { actor: loader, path: [[-20, 10, 0], [20, 10, 0]] }\n"
       "      - { actor: person, path: [[-10, -6, 0], [0, -6, 0], [0, -12, 0]] }\n");
@@ -217,7 +215,7 @@ TEST(Traffic, AUserLaneCarriesItsActorAlongItsPathEndToEnd) {
 // The user's lanes come after the world's own traffic and leave it as it was: the mine's person_1
 // is the same with or without a user lane, and the lane's actor is person_2.
 TEST(Traffic, UserLanesLeaveTheWorldsOwnTrafficAsItWas) {
-  const World own = from_yaml("world: { kind: mine, variant: short, traffic: { persons: 1 } }\n");
+  const World own = world_from_yaml("world: { kind: mine, variant: short, traffic: { persons: 1 } }\n");
   ASSERT_EQ(own.actors.size(), 1u);
   // A lane between the two ends of person_1's walkway: clear of the route by construction.
   const auto at = [&](double t) { return own.actors[0].trajectory.pose(t).p_W; };
@@ -229,14 +227,14 @@ TEST(Traffic, UserLanesLeaveTheWorldsOwnTrafficAsItWas) {
                 "world: { kind: mine, variant: short, traffic: { persons: 1, lanes: [{actor: person, path: "
                 "[[%.6f, %.6f, %.6f], [%.6f, %.6f, %.6f]]}] } }\n",
                 a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
-  const World both = from_yaml(yaml);
+  const World both = world_from_yaml(yaml);
   ASSERT_EQ(both.actors.size(), 2u);
   EXPECT_EQ(both.actors[1].name, "person_2");
   for (double t = 0.0; t < own.actors[0].trajectory.t_end(); t += 0.1)
     ASSERT_EQ(both.actors[0].trajectory.pose(t).p_W, own.actors[0].trajectory.pose(t).p_W) << t;
   World static_part = both;
   static_part.actors.clear();
-  World plain = from_yaml("world: { kind: mine, variant: short }\n");
+  World plain = world_from_yaml("world: { kind: mine, variant: short }\n");
   EXPECT_EQ(world_hash(static_part), world_hash(plain));
   EXPECT_LT(path_distance(both.actors[1].trajectory.pose(30.0).p_W, {a, b}), 0.01);
 }

@@ -13,12 +13,14 @@
 #include <vector>
 
 #include "app/run.hpp"
+#include "tests/support/common.hpp"
 
 namespace raydar::e2e {
 
 namespace fs = std::filesystem;
 
-inline const fs::path kSrc = RAYDAR_SOURCE_DIR;
+using ::raydar::testing::has;
+using ::raydar::testing::kSrc;
 
 // An empty-to-be folder under the temporary directory, removed first if left from an earlier run.
 inline fs::path scratch(const std::string& name) {

@@ -2,8 +2,11 @@
 // Shared by the IMU and AHRS tests: scripted truth trajectories and a reference strapdown
 // integrator for interval-average IMU samples.
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "sensors/imu_config.hpp"
+#include "sim/config.hpp"
 #include "sim/measurements.hpp"
 #include "sim/so3.hpp"
 #include "sim/trajectory.hpp"
@@ -186,6 +189,18 @@ inline SensorNav strapdown(const std::vector<ImuSample>& s, const SensorNav& sta
     n.t += T;
   }
   return n;
+}
+
+// A shipped IMU preset as the scenario loader parses it ("ideal", "xsens_mti30", …).
+inline ImuConfig preset_config(const std::string& name) {
+  const Config cfg = Config::from_string("imu: {preset: " + name + "}", "test.yaml");
+  return parse_imu_config(cfg.root().section_with_preset("imu", "imu"));
+}
+
+// curvy_drive over 300 s, made once per test process.
+inline const Trajectory& drive_300s() {
+  static const Trajectory t = curvy_drive(300.0);
+  return t;
 }
 
 }  // namespace raydar::test

@@ -223,6 +223,14 @@ struct SequenceOptions {
   double imu_start_s = 0.0;  // no IMU samples before this (the method starts without an attitude)
 };
 
+// A radar whose every Doppler is 5 % too large: the IMU+Doppler prior alone then drifts 5 % of the
+// distance, which a scan matcher must correct.
+inline SequenceOptions biased_radar() {
+  SequenceOptions o;
+  o.doppler_scale = 1.05;
+  return o;
+}
+
 // Drives down a synthetic tunnel, feeding the method IMU samples and radar scans in arrival order.
 template <class Method>
 SequenceResult run_tunnel_sequence(Method& method, const SequenceOptions& o) {
