@@ -90,7 +90,7 @@ class StreamRecorder {
         progress_(progress), diagnostics_(diagnostics) {}
 
   void add(const MeasurementEvent& e) {
-    check_interrupt();  // on the main thread, between the suite's parallel batches
+    check_interrupt();  // beside the suite's parallel batches (stream_to_suite); it ends the stream
     external_.add(e);
     add_truth_until(e.arrival());
     if (e.kind == MeasurementEvent::Kind::imu) {

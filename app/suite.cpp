@@ -1,6 +1,7 @@
 #include "app/suite.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cctype>
@@ -96,11 +97,27 @@ std::size_t stream_to_suite(MeasurementSource& source, OdometrySuite& suite,
                             const std::function<void(const MeasurementEvent&)>& observe) {
   constexpr std::size_t kMaxBatch = 1024;
   std::vector<MeasurementEvent> batch;
+  // The batch being observed, and its observation: one at a time, in stream order, beside the
+  // reading and feeding of the next batch (neither touches what the other writes). Declared in this
+  // order so that, on any way out, the task group waits before the events it reads are freed. The
+  // observation runs with this thread's floating-point settings, whichever thread takes it: a TBB
+  // worker was measured running it with flush-to-zero and denormals-are-zero set (MXCSR 0x9ff3
+  // against the caller's 0x1fb2), which changed the sign of zeros in the dataset's truth.
+  std::vector<MeasurementEvent> observed;
+  tbb::task_group_context observe_context(tbb::task_group_context::bound,
+                                          tbb::task_group_context::default_traits | tbb::task_group_context::fp_settings);
+  observe_context.capture_fp_settings();
+  tbb::task_group observing(observe_context);
   std::size_t scans = 0;
   auto flush = [&]() {
     suite.feed(batch);
-    if (observe)
-      for (const MeasurementEvent& e : batch) observe(e);
+    observing.wait();  // the batch before is observed (rethrows what its observe threw)
+    if (observe) {
+      observed.swap(batch);
+      observing.run([&observe, &observed] {
+        for (const MeasurementEvent& e : observed) observe(e);
+      });
+    }
     batch.clear();
   };
   for (;;) {
@@ -114,6 +131,7 @@ std::size_t stream_to_suite(MeasurementSource& source, OdometrySuite& suite,
     if (scan || batch.size() == kMaxBatch) flush();
   }
   flush();
+  observing.wait();
   return scans;
 }
 

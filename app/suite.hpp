@@ -77,8 +77,11 @@ class OdometrySuite {
 
 // The one stream loop, for a simulation and a replay alike: pulls every event of `source` in
 // arrival order, feeds the suite each scan together with the IMU samples that arrived before it
-// (methods in parallel over that batch; a stream without scans in batches of 1024 samples), then
-// hands each event to `observe` in the same order. Holds at most one scan. Returns the scans fed.
+// (methods in parallel over that batch; a stream without scans in batches of 1024 samples), and hands
+// each event to `observe` in the same order: one call at a time, each batch's on one task while the
+// next batch is read and fed (so `observe` must not touch the suite or the source). Returns once every
+// event is observed; an exception from `observe` comes out of this call. Holds at most two scans.
+// Returns the scans fed.
 std::size_t stream_to_suite(MeasurementSource& source, OdometrySuite& suite,
                             const std::function<void(const MeasurementEvent&)>& observe = {});
 

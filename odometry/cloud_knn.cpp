@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 
-#include "odometry/voxel_hash_index.hpp"
-#include "odometry/voxel_utils.hpp"
+#include "sim/voxel_hash_index.hpp"
+#include "sim/voxel_utils.hpp"
 
 namespace raydar {
 

@@ -13,9 +13,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "odometry/voxel_hash_index.hpp"
-#include "odometry/voxel_utils.hpp"
 #include "sim/types.hpp"
+#include "sim/voxel_hash_index.hpp"
+#include "sim/voxel_utils.hpp"
 
 namespace raydar {
 

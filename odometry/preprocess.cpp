@@ -1,7 +1,7 @@
 #include "odometry/preprocess.hpp"
 
-#include "odometry/voxel_hash_index.hpp"
-#include "odometry/voxel_utils.hpp"
+#include "sim/voxel_hash_index.hpp"
+#include "sim/voxel_utils.hpp"
 
 namespace raydar {
 

@@ -19,7 +19,7 @@ struct PreprocessConfig {
 std::vector<Vec3> crop_range(const std::vector<Vec3>& points, double min_range_m, double max_range_m);
 
 // One point per occupied voxel of side voxel_m: the centroid of the voxel's points (PCL VoxelGrid
-// semantics). Output is ordered by voxel key (for_each_voxel, odometry/voxel_utils.hpp).
+// semantics). Output is ordered by voxel key (for_each_voxel, sim/voxel_utils.hpp).
 std::vector<Vec3> voxel_downsample(const std::vector<Vec3>& points, double voxel_m);
 
 // Drops points with fewer than min_neighbors other points within radius_m (PCL RadiusOutlierRemoval);

@@ -1,12 +1,12 @@
 #pragma once
 // The NDT voxel grid of Biber & Straßer 2003 / Magnusson 2009: one Gaussian per occupied voxel
-// (PCL VoxelGridCovariance semantics), over the shared voxel keys of odometry/voxel_utils.hpp.
+// (PCL VoxelGridCovariance semantics), over the shared voxel keys of sim/voxel_utils.hpp.
 #include <cstdint>
 #include <vector>
 
-#include "odometry/voxel_hash_index.hpp"
-#include "odometry/voxel_utils.hpp"
 #include "sim/types.hpp"
+#include "sim/voxel_hash_index.hpp"
+#include "sim/voxel_utils.hpp"
 
 namespace raydar {
 

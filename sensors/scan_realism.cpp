@@ -3,48 +3,63 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <span>
 
 #include <Eigen/Eigenvalues>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "sim/voxel_hash_index.hpp"
+#include "sim/voxel_utils.hpp"
 
 namespace raydar {
 
 namespace {
 
-// The previous cloud in a hash grid of cells of the plane radius: the neighbours within it of any
-// point lie in the 27 cells around the point's own.
+// The previous cloud in a grid of cells of side `radius`: the points within the radius of any point
+// lie in the 27 cells around its own. Each cell's points sit side by side (grouped by voxel key,
+// sim/voxel_utils.hpp) behind a flat key index (sim/voxel_hash_index.hpp). The queries are taken a
+// cell at a time, so the 27 lookups and the gathering of their points into one contiguous block are
+// paid once per occupied query cell, not per query; the candidates are the same set whatever the
+// layout, and the caller orders them by (distance, index).
 class Grid {
  public:
-  Grid(const std::vector<Vec3>& pts, double cell) : pts_(pts), inv_(1.0 / cell) {
-    for (std::size_t i = 0; i < pts.size(); ++i) cells_[key(pts[i])].push_back(static_cast<std::uint32_t>(i));
+  Grid(const std::vector<Vec3>& pts, double radius) : inv_(1.0 / radius) {
+    pts_.reserve(pts.size());
+    index_of_.reserve(pts.size());
+    for_each_voxel(pts, inv_, [&](std::span<const KeyedPoint> run) {
+      cells_.insert(run.front().first, static_cast<std::uint32_t>(begin_.size()));
+      begin_.push_back(static_cast<std::uint32_t>(pts_.size()));
+      for (const KeyedPoint& k : run) {
+        pts_.push_back(pts[k.second]);
+        index_of_.push_back(k.second);
+      }
+    });
+    begin_.push_back(static_cast<std::uint32_t>(pts_.size()));
   }
-  // Squared distances and indices of the points within radius r of q.
-  void within(const Vec3& q, double r, std::vector<std::pair<double, std::uint32_t>>& out) const {
-    out.clear();
-    const long long cx = coord(q.x()), cy = coord(q.y()), cz = coord(q.z());
-    for (long long dx = -1; dx <= 1; ++dx)
-      for (long long dy = -1; dy <= 1; ++dy)
-        for (long long dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(pack(cx + dx, cy + dy, cz + dz));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t i : it->second) {
-            const double d2 = (pts_[i] - q).squaredNorm();
-            if (d2 <= r * r) out.emplace_back(d2, i);
-          }
+  double inverse_cell() const { return inv_; }
+  // The points of the 27 cells around cell c (and their indices into the cloud given), replacing
+  // what the buffers held.
+  void gather(const VoxelCoord& c, std::vector<Vec3>& pts, std::vector<std::uint32_t>& index) const {
+    pts.clear();
+    index.clear();
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const std::uint32_t v = cells_.find(voxel_key(VoxelCoord(c.x() + dx, c.y() + dy, c.z() + dz)));
+          if (v == VoxelHashIndex::kNone) continue;
+          pts.insert(pts.end(), pts_.begin() + begin_[v], pts_.begin() + begin_[v + 1]);
+          index.insert(index.end(), index_of_.begin() + begin_[v], index_of_.begin() + begin_[v + 1]);
         }
   }
 
  private:
-  long long coord(double v) const { return static_cast<long long>(std::floor(v * inv_)); }
-  static std::uint64_t pack(long long x, long long y, long long z) {
-    const auto u = [](long long v) { return static_cast<std::uint64_t>(v + (1LL << 20)) & 0x1FFFFF; };
-    return u(x) << 42 | u(y) << 21 | u(z);
-  }
-  std::uint64_t key(const Vec3& p) const { return pack(coord(p.x()), coord(p.y()), coord(p.z())); }
-
-  const std::vector<Vec3>& pts_;
   double inv_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  VoxelHashIndex cells_;                 // voxel key → cell
+  std::vector<std::uint32_t> begin_;     // cell → its first point in pts_ (one past the last cell's end)
+  std::vector<Vec3> pts_;                // the points, cell by cell
+  std::vector<std::uint32_t> index_of_;  // pts_[j] is the cloud's point index_of_[j]
 };
 
 // Distance of q to the least-squares plane of the given points (normal: the smallest eigenvector
@@ -70,21 +85,69 @@ ScanRealism scan_realism(const std::vector<Vec3>& prev_S, const std::vector<Vec3
   ScanRealism out;
   out.points = curr_S.size();
   if (curr_S.empty()) return out;
-  const double cell = std::max(cfg.plane_radius_m, cfg.repeat_radius_m);
-  const Grid grid(prev_S, cell);
-  std::vector<std::pair<double, std::uint32_t>> nb;
-  std::vector<double> dist;
+  const double radius = std::max(cfg.plane_radius_m, cfg.repeat_radius_m);
+  const Grid grid(prev_S, radius);
+  std::vector<Vec3> queries;  // the current points in the previous frame
+  queries.reserve(curr_S.size());
+  for (const Vec3& c : curr_S) queries.push_back(T_prev_curr * c);
+  const std::size_t k_max = static_cast<std::size_t>(std::max(cfg.plane_neighbours, 1));
+  const double r2 = radius * radius;
+  // Per query cell, on whichever thread takes it: its candidates, and per query its nearest
+  // k_max within the radius in (squared distance, index) order, kept by insertion.
+  struct Scratch {
+    std::vector<Vec3> cand;
+    std::vector<std::uint32_t> cand_index;
+    std::vector<double> d2;
+    std::vector<std::uint32_t> within;
+    std::vector<std::pair<double, std::uint32_t>> nb;
+  };
+  std::vector<std::vector<KeyedPoint>> cells;  // the query cells, in key order
+  for_each_voxel(queries, grid.inverse_cell(), [&](std::span<const KeyedPoint> run) { cells.emplace_back(run.begin(), run.end()); });
+  std::vector<std::size_t> repeated_in(cells.size(), 0);
+  std::vector<std::vector<double>> dist_in(cells.size());
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells.size(), 64), [&](const tbb::blocked_range<std::size_t>& range) {
+    Scratch& s = scratch.local();
+    for (std::size_t c = range.begin(); c != range.end(); ++c) {
+      grid.gather(voxel_of(queries[cells[c].front().second], grid.inverse_cell()), s.cand, s.cand_index);
+      for (const KeyedPoint& kp : cells[c]) {
+        const Vec3& q = queries[kp.second];
+        // The candidates within the radius, compacted without a branch (a third of them pass, at
+        // random: a branch on it would mispredict every other time).
+        const std::size_t n = s.cand.size();
+        s.d2.resize(n);
+        s.within.resize(n);
+        std::size_t m = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+          const double d2 = (s.cand[j] - q).squaredNorm();
+          s.d2[j] = d2;
+          s.within[m] = static_cast<std::uint32_t>(j);
+          m += d2 <= r2 ? 1 : 0;
+        }
+        s.nb.clear();
+        for (std::size_t w = 0; w < m; ++w) {
+          const std::uint32_t j = s.within[w];
+          const std::pair<double, std::uint32_t> e(s.d2[j], s.cand_index[j]);
+          if (s.nb.size() == k_max && !(e < s.nb.back())) continue;
+          if (s.nb.size() < k_max) s.nb.push_back(e);
+          std::size_t i = s.nb.size() - 1;
+          for (; i > 0 && e < s.nb[i - 1]; --i) s.nb[i] = s.nb[i - 1];
+          s.nb[i] = e;
+        }
+        if (s.nb.empty()) continue;
+        const std::size_t k = s.nb.size();
+        if (s.nb[0].first <= cfg.repeat_radius_m * cfg.repeat_radius_m) ++repeated_in[c];
+        if (s.nb[k - 1].first > cfg.plane_radius_m * cfg.plane_radius_m) continue;
+        if (k < static_cast<std::size_t>(cfg.min_plane_neighbours)) continue;
+        dist_in[c].push_back(point_to_plane(q, prev_S, s.nb, k));
+      }
+    }
+  });
   std::size_t repeated = 0;
-  for (const Vec3& c : curr_S) {
-    const Vec3 q = T_prev_curr * c;
-    grid.within(q, cell, nb);
-    if (nb.empty()) continue;
-    const auto k = std::min<std::size_t>(nb.size(), static_cast<std::size_t>(cfg.plane_neighbours));
-    std::partial_sort(nb.begin(), nb.begin() + static_cast<std::ptrdiff_t>(k), nb.end());
-    if (nb[0].first <= cfg.repeat_radius_m * cfg.repeat_radius_m) ++repeated;
-    if (nb[k - 1].first > cfg.plane_radius_m * cfg.plane_radius_m) continue;
-    if (k < static_cast<std::size_t>(cfg.min_plane_neighbours)) continue;
-    dist.push_back(point_to_plane(q, prev_S, nb, k));
+  std::vector<double> dist;  // only their median is reported, so the order is the cells'
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    repeated += repeated_in[c];
+    dist.insert(dist.end(), dist_in[c].begin(), dist_in[c].end());
   }
   out.repeatability = static_cast<double>(repeated) / static_cast<double>(curr_S.size());
   out.with_plane = dist.size();

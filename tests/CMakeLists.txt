@@ -19,6 +19,9 @@ set(RAYDAR_TEST_LIB_app raydar_cli)
 
 # Runs several e2e tests read (tests/support/e2e_runs.hpp, shared_run): each shipped short scenario
 # as it is, made once per ctest invocation by a fixture test before the executables below that read it.
+# Order of a parallel ctest (COST, highest first; a fresh build has no timings of its own): the two
+# shared runs, then the e2e tests (tens of seconds each), then the unit tests (mostly milliseconds),
+# which fill the cores while the last long ones finish instead of leaving one idle.
 set(RAYDAR_SHARED_RUN_READERS app_e2e_run app_e2e_study app_e2e_roundtrip)
 set(RAYDAR_E2E ON)  # the instrumented builds run the unit label only
 if(RAYDAR_SANITIZE OR RAYDAR_FUZZ)
@@ -28,7 +31,7 @@ if(RAYDAR_E2E)
   foreach(run mine_short carpark_short)
     add_test(NAME E2eRun.${run} COMMAND raydar run ${PROJECT_SOURCE_DIR}/scenarios/${run}.yaml
              -o ${PROJECT_BINARY_DIR}/e2e_runs/${run} --force -q)
-    set_tests_properties(E2eRun.${run} PROPERTIES LABELS e2e FIXTURES_SETUP e2e_shared_runs)
+    set_tests_properties(E2eRun.${run} PROPERTIES LABELS e2e FIXTURES_SETUP e2e_shared_runs COST 1000)
   endforeach()
 endif()
 
@@ -65,7 +68,11 @@ function(raydar_test_executable name module label)
   if(stem IN_LIST RAYDAR_SHARED_RUN_READERS)
     set(fixture FIXTURES_REQUIRED e2e_shared_runs)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${fixture} DISCOVERY_TIMEOUT 120)
+  set(cost 1)
+  if(label STREQUAL "e2e")
+    set(cost 100)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${fixture} COST ${cost} DISCOVERY_TIMEOUT 120)
 endfunction()
 
 foreach(module ${unit_modules})

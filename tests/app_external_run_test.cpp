@@ -295,18 +295,23 @@ TEST(ExternalRun, AProcessLeftRunningByACommandThatExitedIsEnded) {
 
 TEST(ExternalRun, SigintWhileACommandRunsEndsItsGroupAndThrowsInterrupted) {
   const fs::path d = scratch("sigint");
-  const InterruptScope scope;
-  std::thread ctrl_c([&] {
-    for (int i = 0; i < 1000 && !fs::exists(d / "started"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    ::kill(::getpid(), SIGINT);
-  });
   bool interrupted = false;
-  try {
-    process::run_bounded({"sh", "-c", "echo $$ > leader.pid; touch started; exec sleep 60"}, d, d / "log", 60);
-  } catch (const Interrupted& e) {
-    interrupted = e.signal == SIGINT;
+  {
+    const InterruptScope scope;
+    std::thread ctrl_c([&] {
+      for (int i = 0; i < 1000 && !fs::exists(d / "started"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      ::kill(::getpid(), SIGINT);
+    });
+    try {
+      process::run_bounded({"sh", "-c", "echo $$ > leader.pid; touch started; exec sleep 60"}, d, d / "log", 60);
+    } catch (const Interrupted& e) {
+      interrupted = e.signal == SIGINT;
+    }
+    ctrl_c.join();
   }
-  ctrl_c.join();
+  // The signal stays recorded after its scope (the CLI reads it for the exit code); a new outermost
+  // scope starts without it, so the next test in this executable is not interrupted.
+  { const InterruptScope clear; }
   EXPECT_TRUE(interrupted);
   EXPECT_TRUE(process_ended(read_pid(d / "leader.pid")));
 }

@@ -1,4 +1,4 @@
-// The shared voxel grid (odometry/voxel_utils.hpp) and the one radius convention of the
+// The shared voxel grid (sim/voxel_utils.hpp) and the one radius convention of the
 // neighbour searches.
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 
 #include "odometry/kdtree.hpp"
 #include "odometry/local_map.hpp"
-#include "odometry/voxel_utils.hpp"
 #include "sim/rng.hpp"
+#include "sim/voxel_utils.hpp"
 
 namespace raydar {
 namespace {

@@ -1,11 +1,18 @@
 // scan_realism on synthetic planes with known sampling and noise: exact repeats give 1 and 0; a
 // Poisson sampling of density ρ repeats within r with probability 1 − exp(−ρπr²); Gaussian noise σ
 // normal to the plane gives a median point-to-plane distance of 0.674·σ·√(1 + 1/k) (the point's
-// and the k-point plane fit's errors).
+// and the k-point plane fit's errors). And the neighbour grid is exact: a brute-force search gives
+// the same numbers to the bit.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "sensors/scan_realism.hpp"
@@ -90,4 +97,67 @@ TEST(ScanRealism, EmptyCloudsGiveZeros) {
   const ScanRealism t = scan_realism({}, {Vec3(1, 2, 3)}, Iso3::Identity());
   EXPECT_EQ(t.repeatability, 0.0);
   EXPECT_EQ(t.with_plane, 0u);
+}
+
+namespace {
+
+// The definition computed without a grid: every previous point against every current one, the
+// neighbours ordered by (squared distance, index), the plane of the nearest k.
+ScanRealism brute_force_realism(const std::vector<Vec3>& prev, const std::vector<Vec3>& curr, const ScanRealismConfig& cfg) {
+  ScanRealism out;
+  out.points = curr.size();
+  const double r = std::max(cfg.plane_radius_m, cfg.repeat_radius_m);
+  std::vector<double> dist;
+  std::size_t repeated = 0;
+  for (const Vec3& q : curr) {
+    std::vector<std::pair<double, std::uint32_t>> nb;
+    for (std::uint32_t i = 0; i < prev.size(); ++i)
+      if ((prev[i] - q).squaredNorm() <= r * r) nb.emplace_back((prev[i] - q).squaredNorm(), i);
+    if (nb.empty()) continue;
+    std::sort(nb.begin(), nb.end());
+    const std::size_t k = std::min<std::size_t>(nb.size(), static_cast<std::size_t>(cfg.plane_neighbours));
+    if (nb[0].first <= cfg.repeat_radius_m * cfg.repeat_radius_m) ++repeated;
+    if (nb[k - 1].first > cfg.plane_radius_m * cfg.plane_radius_m || k < static_cast<std::size_t>(cfg.min_plane_neighbours)) continue;
+    Vec3 mean = Vec3::Zero();
+    for (std::size_t j = 0; j < k; ++j) mean += prev[nb[j].second];
+    mean /= static_cast<double>(k);
+    Mat3 cov = Mat3::Zero();
+    for (std::size_t j = 0; j < k; ++j) cov += (prev[nb[j].second] - mean) * (prev[nb[j].second] - mean).transpose();
+    dist.push_back(std::abs(Eigen::SelfAdjointEigenSolver<Mat3>(cov).eigenvectors().col(0).dot(q - mean)));
+  }
+  out.repeatability = curr.empty() ? 0.0 : static_cast<double>(repeated) / static_cast<double>(curr.size());
+  out.with_plane = dist.size();
+  if (!dist.empty()) {
+    std::nth_element(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(dist.size() / 2), dist.end());
+    out.median_point_to_plane_m = dist[dist.size() / 2];
+  }
+  return out;
+}
+
+}  // namespace
+
+// Clustered clouds around the origin (negative cells too), on a 0.05 m lattice so that points fall
+// on cell faces, repeat exactly and tie in distance; some previous points duplicated.
+TEST(ScanRealism, TheGridGivesTheBruteForceNumbersToTheBit) {
+  Rng rng(4);
+  const auto lattice = [&](double h) { return 0.05 * std::round(rng.uniform(-h, h) / 0.05); };
+  for (int trial = 0; trial < 6; ++trial) {
+    std::vector<Vec3> prev, curr;
+    for (int i = 0; i < 600; ++i) prev.emplace_back(lattice(2.0), lattice(2.0), lattice(0.6));
+    for (int i = 0; i < 40; ++i) prev.push_back(prev[static_cast<std::size_t>(i * 7)]);
+    for (int i = 0; i < 300; ++i) curr.emplace_back(trial % 2 ? lattice(2.2) : rng.uniform(-2.2, 2.2), lattice(2.2), lattice(0.7));
+    const Iso3 T = trial < 2 ? Iso3::Identity() : pose(Vec3(0.05 * trial, -0.1, 0.0), 0.02 * trial, 0.0);
+    ScanRealismConfig cfg;
+    if (trial >= 4) cfg.plane_radius_m = 0.3, cfg.repeat_radius_m = 0.15;
+    std::vector<Vec3> curr_prev;
+    for (const Vec3& c : curr) curr_prev.push_back(T * c);
+    const ScanRealism grid = scan_realism(prev, curr, T, cfg), brute = brute_force_realism(prev, curr_prev, cfg);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    EXPECT_EQ(grid.points, brute.points);
+    EXPECT_EQ(grid.with_plane, brute.with_plane);
+    EXPECT_GT(brute.with_plane, 30u);
+    EXPECT_EQ(grid.repeatability, brute.repeatability);
+    EXPECT_GT(brute.repeatability, 0.0);
+    EXPECT_EQ(grid.median_point_to_plane_m, brute.median_point_to_plane_m);
+  }
 }

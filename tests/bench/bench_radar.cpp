@@ -2,7 +2,8 @@
 // Embree on exactly the same primary rays, their ratio, and scans in parallel over TBB. Argument 0
 // of the scan benchmarks: the earlier incoherent model (scenarios/examples/mine_short_incoherent.yaml);
 // 1: the preset's coherent model (docs/RADAR.md §3–§4). BM_RadarScan_MineTriangles:
-// the coherent scan's cost over mine worlds of different triangle counts.
+// the coherent scan's cost over mine worlds of different triangle counts. BM_ScanRealism_HuginMine:
+// the per-scan realism diagnostic of `raydar run` on consecutive Hugin scans.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -14,6 +15,7 @@
 #include "sensors/embree_scene.hpp"
 #include "sensors/radar.hpp"
 #include "sensors/radar_config.hpp"
+#include "sensors/scan_realism.hpp"
 #include "sim/rng.hpp"
 #include "worlds/mine.hpp"
 
@@ -207,6 +209,37 @@ void BM_RadarScan_MineTriangles(benchmark::State& state) {
   state.counters["points_per_scan"] = static_cast<double>(points) / k;
 }
 BENCHMARK(BM_RadarScan_MineTriangles)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// The scan-realism diagnostic `raydar run` computes for every scan (sensors/scan_realism.hpp): a
+// Hugin scan against the scan before, both of the preset's coherent model, 16 such pairs in turn.
+void BM_ScanRealism_HuginMine(benchmark::State& state) {
+  MineBench& b = bench();
+  struct Pair {
+    std::vector<Vec3> prev, curr;
+    Iso3 T_prev_curr;
+  };
+  std::vector<Pair> pairs;
+  const double dt = 1.0 / b.coherent->config().rate_hz;
+  const auto cloud = [&](double t, std::uint32_t seq) {
+    Rng rng = Rng::stream(1, "radar").child(seq);
+    std::vector<Vec3> p;
+    for (const RadarPoint& q : b.coherent->simulate_scan(b.traj, seq, t, rng).points) p.emplace_back(q.x, q.y, q.z);
+    return p;
+  };
+  for (std::uint32_t k = 0; k < 16; ++k) {
+    const double t = b.t_of(k);
+    const Iso3 T_W_prev = b.traj.state(t).T_W_B() * b.T_B_R, T_W_curr = b.traj.state(t + dt).T_W_B() * b.T_B_R;
+    pairs.push_back({cloud(t, 2 * k), cloud(t + dt, 2 * k + 1), T_W_prev.inverse() * T_W_curr});
+  }
+  std::size_t k = 0, points = 0;
+  for (auto _ : state) {
+    const Pair& p = pairs[k++ % pairs.size()];
+    benchmark::DoNotOptimize(scan_realism(p.prev, p.curr, p.T_prev_curr));
+    points += p.curr.size();
+  }
+  state.counters["points_per_scan"] = static_cast<double>(points) / static_cast<double>(k);
+}
+BENCHMARK(BM_ScanRealism_HuginMine)->Unit(benchmark::kMillisecond);
 
 // 32 scans through tbb::parallel_for with 1 or 2 threads: scans per second should double.
 void BM_RadarScans_Parallel(benchmark::State& state) {

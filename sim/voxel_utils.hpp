@@ -1,8 +1,9 @@
 #pragma once
-// The voxel grid every scan matcher shares (KISS-ICP's VoxelUtils): a point's integer voxel
-// coordinates, their packed 64-bit key and its hash, and the "sort by key, group the runs" walk
-// that gives each occupied voxel's points in a fixed order (voxel-grid downsampling, the NDT
-// Gaussian map). Results depend only on the points, never on hash-table layout.
+// The voxel grid every scan matcher shares (KISS-ICP's VoxelUtils), and the radar's scan-realism
+// diagnostic with them: a point's integer voxel coordinates, their packed 64-bit key and its hash,
+// and the "sort by key, group the runs" walk that gives each occupied voxel's points in a fixed
+// order (voxel-grid downsampling, the NDT Gaussian map, the neighbour grids). Results depend only on
+// the points, never on hash-table layout.
 #include <algorithm>
 #include <array>
 #include <cmath>

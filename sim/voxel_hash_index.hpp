@@ -1,6 +1,6 @@
 #pragma once
-// A flat open-addressing hash table from packed voxel keys (odometry/voxel_utils.hpp) to dense
-// indices: the lookup structure of the voxel maps (LocalMap, GaussianVoxelMap), KISS-ICP's
+// A flat open-addressing hash table from packed voxel keys (sim/voxel_utils.hpp) to dense
+// indices: the lookup structure of the voxel maps (LocalMap, GaussianVoxelMap, scan_realism's grid), KISS-ICP's
 // VoxelHashMap idea with the voxels' data kept in the caller's contiguous array. A lookup is one
 // hash and a linear probe over {key, index} slots that sit side by side in memory, where
 // std::unordered_map chases a bucket and then a node per lookup; neighbour searches make tens of
@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "odometry/voxel_utils.hpp"
+#include "sim/voxel_utils.hpp"
 
 namespace raydar {
 

@@ -1,12 +1,12 @@
-// The flat voxel-key index of the voxel maps (odometry/voxel_hash_index.hpp) against
+// The flat voxel-key index of the voxel maps (sim/voxel_hash_index.hpp) against
 // std::unordered_map on the same keys.
 #include <gtest/gtest.h>
 
 #include <unordered_map>
 
-#include "odometry/voxel_hash_index.hpp"
-#include "odometry/voxel_utils.hpp"
 #include "sim/rng.hpp"
+#include "sim/voxel_hash_index.hpp"
+#include "sim/voxel_utils.hpp"
 
 namespace raydar {
 namespace {

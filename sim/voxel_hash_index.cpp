@@ -1,4 +1,4 @@
-#include "odometry/voxel_hash_index.hpp"
+#include "sim/voxel_hash_index.hpp"
 
 #include <algorithm>
 
