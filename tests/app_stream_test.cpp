@@ -15,6 +15,7 @@
 #include "recording/dataset_writer.hpp"
 #include "sensors/imu_config.hpp"
 #include "sim/config.hpp"
+#include "tests/support/imu_drives.hpp"
 #include "tests/support/radar_worlds.hpp"
 #include "tests/support/recording_streams.hpp"
 
@@ -35,7 +36,7 @@ struct Rig {
   Trajectory truth = radar_test::constant_motion(Vec3(5.0, 10.0, 1.0), Vec3(3.0, 0.0, 0.0), 0.0, 0.1, 2.5);
   Calibration mounts{radar_test::mount(Vec3(1.0, 0.0, 1.2), 0.05), radar_test::mount(Vec3(0.3, 0.0, 1.0))};
   RadarConfig radar = radar_preset("hugin_a3");
-  ImuConfig imu = parse_imu_config(Config::from_string("imu: {preset: xsens_mti30}", "test.yaml").root().section_with_preset("imu", "imu"));
+  ImuConfig imu = test::preset_config("xsens_mti30");
   Config odometry_cfg = Config::from_string("{}", "test.yaml");
 
   SimulatedSource source(double window_s) const { return SimulatedSource(truth, world, mounts, radar, imu, 3, window_s); }

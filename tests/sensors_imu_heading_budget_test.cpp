@@ -8,7 +8,7 @@
 
 #include "sensors/imu_heading_budget.hpp"
 #include "sensors/imu_noise.hpp"
-#include "sim/config.hpp"
+#include "tests/support/imu_drives.hpp"
 
 namespace raydar {
 namespace {
@@ -62,8 +62,7 @@ TEST(HeadingBudget, EachTermMatchesTheSimulatedGyroOverManySeeds) {
 }
 
 ImuTriadErrors xsens_gyro() {
-  return parse_imu_config(Config::from_string("imu: { preset: xsens_mti30 }", "test.yaml").root().section_with_preset("imu", "imu"))
-      .gyro;
+  return test::preset_config("xsens_mti30").gyro;
 }
 
 // The preset the study's rig carries, read from its file: its turn-on bias (0.2 °/s) is removed by
