@@ -297,6 +297,7 @@ nlohmann::ordered_json OdometrySuite::evaluate_one(const Run& m, const Trajector
     double sum = 0, sum_heading = 0;
     std::size_t n = 0, n_heading = 0;
     double block_sum[3] = {0, 0, 0};  // the 3-DOF NEES of position, velocity and attitude alone
+    double body_velocity_sum = 0;     // the velocity block's NEES in the estimate's own axes (nees.hpp)
     for (const auto& e_in : m.estimates) {
       if (!e_in.has_covariance || !in_span(e_in.t, *truth)) continue;
       OdometryEstimate e = e_in;
@@ -310,9 +311,11 @@ nlohmann::ordered_json OdometrySuite::evaluate_one(const Run& m, const Trajector
       if (std::isfinite(v)) {
         sum += v;
         ++n;
-        // P is positive definite here (nees() is finite), so each diagonal block is too.
+        // P is positive definite here (nees() is finite), so each diagonal block is too, and so is
+        // the body velocity's J P Jᵀ (J = R̂ᵀ[I, [v̂]×] has full row rank).
         for (int b = 0; b < 3; ++b)
           block_sum[b] += err.segment<3>(3 * b).dot(e.P.block<3, 3>(3 * b, 3 * b).llt().solve(err.segment<3>(3 * b)));
+        body_velocity_sum += nees_body_velocity(e, s.v_W, s.q_W_B);
       }
       const double var_z = e.P(8, 8);  // the attitude block's world-z variance
       if (std::isfinite(var_z) && var_z > 0.0) {
@@ -329,7 +332,8 @@ nlohmann::ordered_json OdometrySuite::evaluate_one(const Run& m, const Trajector
                    {"dof", 9},
                    {"position_mean", block_sum[0] / double(n)},
                    {"velocity_mean", block_sum[1] / double(n)},
-                   {"attitude_mean", block_sum[2] / double(n)}};
+                   {"attitude_mean", block_sum[2] / double(n)},
+                   {"velocity_body_mean", body_velocity_sum / double(n)}};
     if (n_heading) heading["nees_mean"] = sum_heading / double(n_heading);
   }
   j["heading"] = heading;

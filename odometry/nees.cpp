@@ -23,4 +23,17 @@ double nees(const OdometryEstimate& est, const Vec3& p_W, const Vec3& v_W, const
   return e.dot(llt.solve(e));
 }
 
+double nees_body_velocity(const OdometryEstimate& est, const Vec3& v_W, const Quat& q_W_B) {
+  if (!est.has_covariance) return std::numeric_limits<double>::quiet_NaN();
+  const Mat3 Rt_hat = est.q_W_B.toRotationMatrix().transpose();
+  const Vec3 e = q_W_B.toRotationMatrix().transpose() * v_W - Rt_hat * est.v_W;
+  Eigen::Matrix<double, 3, 6> J;  // on [δv, δθ]
+  J.leftCols<3>() = Rt_hat;
+  J.rightCols<3>() = Rt_hat * so3::hat(est.v_W);
+  const Mat3 P = J * est.P.block<6, 6>(3, 3) * J.transpose();
+  const Eigen::LLT<Mat3> llt(P);
+  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+  return e.dot(llt.solve(e));
+}
+
 }  // namespace raydar

@@ -16,4 +16,11 @@ double nees(const OdometryEstimate& est, const Vec3& p_W, const Vec3& v_W, const
 // The 9-vector e above.
 Eigen::Matrix<double, 9, 1> nees_error(const OdometryEstimate& est, const Vec3& p_W, const Vec3& v_W, const Quat& q_W_B);
 
+// The body-frame velocity NEES: e = Rᵀv − R̂ᵀv̂, the velocity in the estimate's own axes, against
+// the estimate's covariance carried to first order, δv_B = R̂ᵀ(δv + [v̂]× δθ). Unlike the world-frame
+// block, this error contains no heading: a heading error ψ turns the world-frame velocity by ψ,
+// and the part of that turn no covariance of [δv, δθ] can hold, |v|(1 − cos ψ) ≈ |v|ψ²/2 along the
+// track, is absent here (docs/ODOMETRY_DOPPLER.md §5). 3 DOF; NaN as nees().
+double nees_body_velocity(const OdometryEstimate& est, const Vec3& v_W, const Quat& q_W_B);
+
 }  // namespace raydar

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "app/suite.hpp"
+#include "odometry/nees.hpp"
 #include "sim/config.hpp"
 #include "sim/so3.hpp"
 #include "tests/support/imu_drives.hpp"
@@ -80,6 +81,20 @@ TEST(HeadingMetrics, TheFinalHeadingErrorHasItsSizeAndSignAndAFilterItsSigmaAndN
   EXPECT_NEAR(m["nees"]["position_mean"].get<double>(), 0.0, 1e-9);
   EXPECT_NEAR(m["nees"]["velocity_mean"].get<double>(), 0.0, 1e-9);
   EXPECT_NEAR(m["nees"]["mean"].get<double>(), 0.0225 * mean_t2, 1e-6);
+  // In the estimate's own axes the right world velocity is wrong by the heading error, to first
+  // order [v]×δθ, which its P covers with |v|²σ_ψ², so its NEES is near the heading's (0.75): the
+  // suite reports the run mean of nees_body_velocity (odometry/nees.hpp) of the very estimates.
+  HeadingOffset method(truth, 0.3 * kDeg, true, 2.0 * kDeg);
+  double body = 0.0;
+  for (int k = 0; k <= 100; ++k) {
+    RadarScan scan;
+    scan.t_meas = scan.stamp = scan.arrival = 0.1 * k;
+    const OdometryEstimate e = *method.add_radar(scan);
+    const TrajectoryState s = truth.state(e.t);
+    body += nees_body_velocity(e, s.v_W, s.q_W_B) / 101.0;
+  }
+  EXPECT_GT(body, 0.5);
+  EXPECT_NEAR(m["nees"]["velocity_body_mean"].get<double>(), body, 1e-9 * body);
   // Counter-clockwise is negative; a method without a covariance has only the error.
   const auto ccw = metrics_of(truth, -0.3 * kDeg, false, 0.0)["heading"];
   EXPECT_NEAR(ccw["final_error_deg"].get<double>(), -3.0, 1e-6);

@@ -77,7 +77,8 @@ def main():
         print(f"{statistics.median(hn):.2f} | " if hn else "— | ", end="")
         print(f"{statistics.median(nn):.1f} |" if nn else "— |")
     # Where a 9-DOF excess sits: each block's 3-DOF NEES alone (≈ 3 each when consistent).
-    blocks = [("position_mean", "position"), ("velocity_mean", "velocity"), ("attitude_mean", "attitude")]
+    blocks = [("position_mean", "position"), ("velocity_mean", "velocity"), ("attitude_mean", "attitude"),
+              ("velocity_body_mean", "body-frame velocity")]
     print()
     print("| method | " + " | ".join(f"{name} NEES (3 DOF) median [min–max]" for _, name in blocks) + " |")
     print("|---|" + "---|" * len(blocks))
