@@ -31,7 +31,7 @@ const std::vector<std::string>& method_metric_paths() {
     for (const char* rpe : {"rpe_1m", "rpe_10m"})
       for (const char* part : {"trans_pct", "rot_deg"}) stats(std::string(rpe) + "." + part);
     p.insert(p.end(), {"kitti.trans_pct", "kitti.rot_deg_per_m", "nees.mean", "nees.dof", "nees.position_mean", "nees.velocity_mean",
-                       "nees.attitude_mean", "nees.velocity_body_mean", "heading.final_error_deg",
+                       "nees.attitude_mean", "nees.mean_with_body_velocity", "nees.velocity_body_mean", "heading.final_error_deg",
                        "heading.final_sigma_deg", "heading.nees_mean", "runtime_ms_per_scan",
                        "estimates_outside_truth"});
     return p;

@@ -297,7 +297,7 @@ nlohmann::ordered_json OdometrySuite::evaluate_one(const Run& m, const Trajector
     double sum = 0, sum_heading = 0;
     std::size_t n = 0, n_heading = 0;
     double block_sum[3] = {0, 0, 0};  // the 3-DOF NEES of position, velocity and attitude alone
-    double body_velocity_sum = 0;     // the velocity block's NEES in the estimate's own axes (nees.hpp)
+    double body_sum = 0, body_velocity_sum = 0;  // with the velocity in the estimate's own axes (nees.hpp)
     for (const auto& e_in : m.estimates) {
       if (!e_in.has_covariance || !in_span(e_in.t, *truth)) continue;
       OdometryEstimate e = e_in;
@@ -312,9 +312,10 @@ nlohmann::ordered_json OdometrySuite::evaluate_one(const Run& m, const Trajector
         sum += v;
         ++n;
         // P is positive definite here (nees() is finite), so each diagonal block is too, and so is
-        // the body velocity's J P Jᵀ (J = R̂ᵀ[I, [v̂]×] has full row rank).
+        // its carriage to the body velocity (full-rank J, odometry/nees.cpp).
         for (int b = 0; b < 3; ++b)
           block_sum[b] += err.segment<3>(3 * b).dot(e.P.block<3, 3>(3 * b, 3 * b).llt().solve(err.segment<3>(3 * b)));
+        body_sum += nees_with_body_velocity(e, s.p_W, s.v_W, s.q_W_B);
         body_velocity_sum += nees_body_velocity(e, s.v_W, s.q_W_B);
       }
       const double var_z = e.P(8, 8);  // the attitude block's world-z variance
@@ -333,6 +334,7 @@ nlohmann::ordered_json OdometrySuite::evaluate_one(const Run& m, const Trajector
                    {"position_mean", block_sum[0] / double(n)},
                    {"velocity_mean", block_sum[1] / double(n)},
                    {"attitude_mean", block_sum[2] / double(n)},
+                   {"mean_with_body_velocity", body_sum / double(n)},
                    {"velocity_body_mean", body_velocity_sum / double(n)}};
     if (n_heading) heading["nees_mean"] = sum_heading / double(n_heading);
   }

@@ -16,11 +16,13 @@ double nees(const OdometryEstimate& est, const Vec3& p_W, const Vec3& v_W, const
 // The 9-vector e above.
 Eigen::Matrix<double, 9, 1> nees_error(const OdometryEstimate& est, const Vec3& p_W, const Vec3& v_W, const Quat& q_W_B);
 
-// The body-frame velocity NEES: e = Rᵀv − R̂ᵀv̂, the velocity in the estimate's own axes, against
+// The same with the velocity in the estimate's own axes: e = [p − p̂, Rᵀv − R̂ᵀv̂, Log(R R̂ᵀ)] against
 // the estimate's covariance carried to first order, δv_B = R̂ᵀ(δv + [v̂]× δθ). Unlike the world-frame
-// block, this error contains no heading: a heading error ψ turns the world-frame velocity by ψ,
+// velocity, the body one holds no heading: a heading error ψ turns the world-frame velocity by ψ,
 // and the part of that turn no covariance of [δv, δθ] can hold, |v|(1 − cos ψ) ≈ |v|ψ²/2 along the
-// track, is absent here (docs/ODOMETRY_DOPPLER.md §5). 3 DOF; NaN as nees().
+// track, is absent here (docs/ODOMETRY_DOPPLER.md §5). 9 DOF, and the velocity block's 3 DOF alone;
+// NaN as nees().
+double nees_with_body_velocity(const OdometryEstimate& est, const Vec3& p_W, const Vec3& v_W, const Quat& q_W_B);
 double nees_body_velocity(const OdometryEstimate& est, const Vec3& v_W, const Quat& q_W_B);
 
 }  // namespace raydar

@@ -85,16 +85,19 @@ TEST(HeadingMetrics, TheFinalHeadingErrorHasItsSizeAndSignAndAFilterItsSigmaAndN
   // order [v]×δθ, which its P covers with |v|²σ_ψ², so its NEES is near the heading's (0.75): the
   // suite reports the run mean of nees_body_velocity (odometry/nees.hpp) of the very estimates.
   HeadingOffset method(truth, 0.3 * kDeg, true, 2.0 * kDeg);
-  double body = 0.0;
+  double body = 0.0, body9 = 0.0;
   for (int k = 0; k <= 100; ++k) {
     RadarScan scan;
     scan.t_meas = scan.stamp = scan.arrival = 0.1 * k;
     const OdometryEstimate e = *method.add_radar(scan);
     const TrajectoryState s = truth.state(e.t);
     body += nees_body_velocity(e, s.v_W, s.q_W_B) / 101.0;
+    body9 += nees_with_body_velocity(e, s.p_W, s.v_W, s.q_W_B) / 101.0;
   }
   EXPECT_GT(body, 0.5);
   EXPECT_NEAR(m["nees"]["velocity_body_mean"].get<double>(), body, 1e-9 * body);
+  EXPECT_NEAR(m["nees"]["mean_with_body_velocity"].get<double>(), body9, 1e-9 * body9);
+  EXPECT_GT(body9, body);
   // Counter-clockwise is negative; a method without a covariance has only the error.
   const auto ccw = metrics_of(truth, -0.3 * kDeg, false, 0.0)["heading"];
   EXPECT_NEAR(ccw["final_error_deg"].get<double>(), -3.0, 1e-6);

@@ -55,7 +55,7 @@ OdometryEstimate moving_estimate() {
   return e;
 }
 
-TEST(Nees, BodyVelocityNeesHasThreeDegreesOfFreedomUnderItsCovariance) {
+TEST(Nees, BodyVelocityNeesHasItsDegreesOfFreedomUnderItsCovariance) {
   // Errors drawn from the estimate's own P (heading σ 2°: |v|σ_ψ = 0.17 m/s, ten times the body σ,
   // so a wrong sign or a missing [v̂]× term in the Jacobian would show as a NEES far above 3).
   OdometryEstimate e = moving_estimate();
@@ -64,7 +64,7 @@ TEST(Nees, BodyVelocityNeesHasThreeDegreesOfFreedomUnderItsCovariance) {
   const Eigen::Matrix<double, 9, 9> Lm = L.matrixL();
   Rng rng(7);
   const int n = 4000;
-  double sum_body = 0, sum_world = 0;
+  double sum_body = 0, sum_world = 0, sum_body9 = 0;
   for (int i = 0; i < n; ++i) {
     Eigen::Matrix<double, 9, 1> z;
     for (int k = 0; k < 9; ++k) z(k) = rng.normal();
@@ -72,12 +72,14 @@ TEST(Nees, BodyVelocityNeesHasThreeDegreesOfFreedomUnderItsCovariance) {
     const Vec3 v = e.v_W + d.segment<3>(3);
     const Quat q = so3::exp(d.segment<3>(6)) * e.q_W_B;
     sum_body += nees_body_velocity(e, v, q);
+    sum_body9 += nees_with_body_velocity(e, e.p_W + d.segment<3>(0), v, q);
     const Eigen::Matrix<double, 9, 1> err = nees_error(e, e.p_W + d.segment<3>(0), v, q);
     sum_world += err.segment<3>(3).dot(e.P.block<3, 3>(3, 3).llt().solve(err.segment<3>(3)));
   }
   // χ²(3) mean 3, variance 6: the mean of 4000 has σ 0.039; 5σ bands. At 2° both frames agree.
   EXPECT_NEAR(sum_body / n, 3.0, 0.2);
   EXPECT_NEAR(sum_world / n, 3.0, 0.2);
+  EXPECT_NEAR(sum_body9 / n, 9.0, 0.35);  // χ²(9): σ of the mean 0.067
 }
 
 TEST(Nees, AHeadingErrorBeyondFirstOrderInflatesTheWorldFrameVelocityNeesOnly) {
@@ -99,6 +101,8 @@ TEST(Nees, AHeadingErrorBeyondFirstOrderInflatesTheWorldFrameVelocityNeesOnly) {
   EXPECT_GT(world, 0.8 * (along / 0.02) * (along / 0.02));
   EXPECT_NEAR(err(8) * err(8) / e.P(8, 8), (psi / sigma_psi) * (psi / sigma_psi), 0.05);
   EXPECT_LT(nees_body_velocity(e, v_true, q_true), 1e-12);
+  EXPECT_NEAR(nees_with_body_velocity(e, e.p_W, v_true, q_true), (psi / sigma_psi) * (psi / sigma_psi), 0.05);
+  EXPECT_GT(nees(e, e.p_W, v_true, q_true), world);
   // Same heading error, a first-order-sized velocity error instead: the two frames agree.
   const Vec3 v_lin = e.v_W + Vec3(0, 0, psi).cross(e.v_W);
   const Eigen::Matrix<double, 9, 1> err_lin = nees_error(e, e.p_W, v_lin, q_true);
@@ -109,9 +113,11 @@ TEST(Nees, BodyVelocityNeesIsNaNWithoutAPositiveDefiniteCovariance) {
   OdometryEstimate e = moving_estimate();
   e.has_covariance = false;
   EXPECT_TRUE(std::isnan(nees_body_velocity(e, e.v_W, e.q_W_B)));
+  EXPECT_TRUE(std::isnan(nees_with_body_velocity(e, e.p_W, e.v_W, e.q_W_B)));
   e.has_covariance = true;
   e.P.setZero();
   EXPECT_TRUE(std::isnan(nees_body_velocity(e, e.v_W, e.q_W_B)));
+  EXPECT_TRUE(std::isnan(nees_with_body_velocity(e, e.p_W, e.v_W, e.q_W_B)));
 }
 
 struct NeesRun {

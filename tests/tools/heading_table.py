@@ -8,7 +8,8 @@ final drift; then per method the spread over the seeds and two consistency check
 * with --budget-deg B (the IMU preset's predicted 1σ, docs/ODOMETRY_DOPPLER.md §5): Σ (e_i / B)²
   against the same interval;
 
-and the 3-DOF NEES of the position, velocity and attitude blocks alone (where a 9-DOF excess sits).
+and the 3-DOF NEES of the position, velocity and attitude blocks alone (where a 9-DOF excess sits),
+with the velocity also in the estimate's own axes (which holds no heading error; odometry/nees.hpp).
 
 usage: heading_table.py OUT [--budget-deg B]
 """
@@ -42,16 +43,19 @@ def main():
         sys.exit(f"heading_table.py: no s*/metrics.json in {out}")
     runs.sort(key=lambda r: r["seed"])
     methods = list(runs[0]["methods"])
-    print("| seed | duration s | method | final heading error ° | filter σ ° | heading NEES (1 DOF) | NEES (9 DOF) | final drift % |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| seed | duration s | method | final heading error ° | filter σ ° | heading NEES (1 DOF) | NEES (9 DOF) | "
+          "NEES (9 DOF, body velocity) | velocity NEES (3 DOF) world / body | final drift % |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     fmt = lambda v, d=2: "—" if v is None else f"{v:.{d}f}"
     for r in runs:
         for m in methods:
             x = r["methods"][m]
             h = x.get("heading") or {}
-            nees = (x.get("nees") or {}).get("mean")
+            ne = x.get("nees") or {}
             print(f"| {r['seed']} | {r['duration_s']:.0f} | {m} | {fmt(h.get('final_error_deg'))} | "
-                  f"{fmt(h.get('final_sigma_deg'))} | {fmt(h.get('nees_mean'))} | {fmt(nees, 1)} | "
+                  f"{fmt(h.get('final_sigma_deg'))} | {fmt(h.get('nees_mean'))} | {fmt(ne.get('mean'), 1)} | "
+                  f"{fmt(ne.get('mean_with_body_velocity'), 1)} | "
+                  f"{fmt(ne.get('velocity_mean'))} / {fmt(ne.get('velocity_body_mean'))} | "
                   f"{fmt(x.get('final_drift_pct'))} |")
     n = len(runs)
     lo, hi = chi2_interval(n)
