@@ -83,9 +83,9 @@ bool KdTree::nearest(const Vec3& q, double radius_m, std::size_t* index, double*
   return best.n == 1;
 }
 
-std::size_t KdTree::knn(const Vec3& q, std::size_t k, std::size_t* indices, double* sq_dists_m2) const {
+std::size_t KdTree::knn(const Vec3& q, std::size_t k, std::size_t* indices, double* sq_dists_m2, double radius_m) const {
   if (nodes_.empty() || k == 0) return 0;
-  KBest best{indices, sq_dists_m2, k, 0, std::numeric_limits<double>::infinity()};
+  KBest best{indices, sq_dists_m2, k, 0, radius_m * radius_m};
   double gap2[3] = {0.0, 0.0, 0.0};
   search(0, q, gap2, 0.0, best);
   return best.n;

@@ -10,6 +10,7 @@
 // on exact ties, where its order followed the traversal.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "sim/types.hpp"
@@ -53,9 +54,11 @@ class KdTree {
   // The nearest point closer than radius_m (every neighbour search takes a plain radius in metres;
   // LocalMap::nearest too). False if there is none.
   bool nearest(const Vec3& q, double radius_m, std::size_t* index, double* sq_dist_m2) const;
-  // Up to k nearest points, closest first; returns how many were found (< k only if the tree is
-  // smaller than k). `indices` and `sq_dists_m2` must hold k entries.
-  std::size_t knn(const Vec3& q, std::size_t k, std::size_t* indices, double* sq_dists_m2) const;
+  // Up to k nearest points closer than radius_m, closest first; returns how many were found (< k
+  // only if fewer than k points are that close). `indices` and `sq_dists_m2` must hold k entries.
+  // A caller that knows k points within some distance passes it: the same answer, found sooner.
+  std::size_t knn(const Vec3& q, std::size_t k, std::size_t* indices, double* sq_dists_m2,
+                  double radius_m = std::numeric_limits<double>::infinity()) const;
 
  private:
   // A leaf holds points [begin, end); an inner node splits on `dim` at `split`: its children are

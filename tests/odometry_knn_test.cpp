@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <utility>
 
@@ -96,29 +97,60 @@ TEST(KdTree, SmallAndEmptyClouds) {
   EXPECT_FALSE(tree.nearest(Vec3::Zero(), 1.0, &i, &d2));                     // strictly closer than the radius
 }
 
-TEST(CloudKnn, EveryPointGetsTheTreesAnswerForAnyVoxelSize) {
-  Rng rng = Rng::stream(4, "knn_test");
-  for (const std::vector<Vec3>& pts : {random_cloud(1500, rng), lattice_cloud(rng)}) {
-    const KdTree tree(pts);
-    for (double cell_m : {0.3, 1.0, 4.0}) {
-      for (std::size_t k : {1u, 20u}) {
-        std::vector<Answer> got(pts.size());
-        std::vector<int> visits(pts.size(), 0);
-        std::mutex m;
-        for_each_knn(pts, tree, k, cell_m, [&](std::size_t i, const std::size_t* idx, std::size_t n) {
-          Answer a;
-          for (std::size_t j = 0; j < n; ++j) a.emplace_back(sq_dist(pts[i], pts[idx[j]]), idx[j]);
-          const std::lock_guard<std::mutex> lock(m);
-          got[i] = a;
-          ++visits[i];
-        });
-        for (std::size_t i = 0; i < pts.size(); ++i) {
-          ASSERT_EQ(visits[i], 1) << i;
-          ASSERT_EQ(got[i], brute_force(pts, pts[i], k, 1e300)) << "point " << i << " cell " << cell_m << " k " << k;
-        }
+// for_each_knn on pts must give every point, once, the brute-force answer, for voxels smaller than,
+// like and larger than the neighbourhoods.
+void expect_canonical_cloud_knn(const std::vector<Vec3>& pts, const std::vector<std::size_t>& ks) {
+  const KdTree tree(pts);
+  for (double cell_m : {0.3, 1.0, 4.0}) {
+    for (std::size_t k : ks) {
+      std::vector<Answer> got(pts.size());
+      std::vector<int> visits(pts.size(), 0);
+      std::mutex m;
+      for_each_knn(pts, tree, k, cell_m, [&](std::size_t i, const std::size_t* idx, std::size_t n) {
+        Answer a;
+        for (std::size_t j = 0; j < n; ++j) a.emplace_back(sq_dist(pts[i], pts[idx[j]]), idx[j]);
+        const std::lock_guard<std::mutex> lock(m);
+        got[i] = a;
+        ++visits[i];
+      });
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        ASSERT_EQ(visits[i], 1) << i;
+        ASSERT_EQ(got[i], brute_force(pts, pts[i], k, 1e300)) << "point " << i << " cell " << cell_m << " k " << k;
       }
     }
   }
+}
+
+TEST(CloudKnn, EveryPointGetsTheTreesAnswerForAnyVoxelSize) {
+  Rng rng = Rng::stream(4, "knn_test");
+  for (const std::vector<Vec3>& pts : {random_cloud(1500, rng), lattice_cloud(rng)}) expect_canonical_cloud_knn(pts, {1, 20});
+}
+
+// Where single precision cannot order the candidates (odometry/cloud_knn.cpp filters them in
+// float): a kilometre from the origin, on a 0.1 m lattice (not binary, so lattice distances differ
+// in their last bits), with copies moved by 1e-9 to 1e-7 m (below float resolution at the block's
+// scale, so float distances tie where double ones do not), exact duplicates, and whole-metre
+// coordinates on the voxels' faces.
+TEST(CloudKnn, TheSinglePrecisionFilterKeepsTheExactAnswerFarFromTheOrigin) {
+  Rng rng = Rng::stream(5, "knn_test");
+  const Vec3 far(1000.0, -2000.0, 500.0);
+  std::vector<Vec3> pts;
+  for (int x = -8; x <= 8; ++x)
+    for (int y = -8; y <= 8; ++y)
+      for (int z = -3; z <= 3; ++z)
+        if (rng.uniform(0, 1) < 0.4) pts.push_back(far + Vec3(0.1 * x, 0.1 * y, 0.1 * z));
+  const std::size_t n = pts.size();
+  for (std::size_t i = 0; i < n; i += 4) {
+    const double step = std::pow(10.0, rng.uniform(-9, -7));
+    pts.push_back(pts[i] + step * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+  }
+  for (std::size_t i = 1; i < n; i += 5) pts.push_back(pts[i]);
+  for (std::size_t i = pts.size() - 1; i > 0; --i)
+    std::swap(pts[i], pts[static_cast<std::size_t>(rng.uniform(0, 1) * static_cast<double>(i + 1)) % (i + 1)]);
+  expect_canonical_cloud_knn(pts, {1, 7, 20});
+  std::vector<Vec3> random = random_cloud(1500, rng);
+  for (Vec3& p : random) p += far;
+  expect_canonical_cloud_knn(random, {7, 20});
 }
 
 TEST(CloudKnn, ACloudSmallerThanKGivesEveryPointAllOfIt) {

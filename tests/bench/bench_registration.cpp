@@ -14,6 +14,8 @@
 #include "app/simulated_source.hpp"
 #include "drive/drive.hpp"
 #include "odometry/covariance.hpp"
+#include "odometry/factors.hpp"
+#include "odometry/keyframe_odometry.hpp"
 #include "odometry/kdtree.hpp"
 #include "odometry/preprocess.hpp"
 #include "odometry/scan_matching_methods.hpp"
@@ -90,12 +92,12 @@ RAYDAR_SCAN_MATCHER_BENCH(forest_short, apdgicp_imu_prior);
 RAYDAR_SCAN_MATCHER_BENCH(forest_short, ndt);
 #undef RAYDAR_SCAN_MATCHER_BENCH
 
-// A radar scan of the mine replay, for the pieces.
-std::vector<Vec3> mine_scan_R() {
+// A radar scan of the mine replay, for the pieces: the middle one, or `before` scans earlier.
+std::vector<Vec3> mine_scan_R(std::size_t before = 0) {
   const Replay& r = replay("mine_short");
   std::size_t k = 0;
   for (const MeasurementEvent& e : r.events)
-    if (e.kind == MeasurementEvent::Kind::radar && ++k == r.scans / 2) return radar_points_R(e.scan);
+    if (e.kind == MeasurementEvent::Kind::radar && ++k == r.scans / 2 - before) return radar_points_R(e.scan);
   return {};
 }
 
@@ -117,6 +119,24 @@ void BM_RegistrationCovariances(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(pts.size());
 }
 BENCHMARK(BM_RegistrationCovariances)->Unit(benchmark::kMillisecond);
+
+// APDGICP's registration alone (association, linearisation, LM) of the middle scan against the
+// scan four before it, as a keyframe, from the identity.
+void BM_RegistrationGicp(benchmark::State& state) {
+  tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
+  const KeyframeOdometryConfig cfg;
+  KdTree target_tree, source_tree;
+  const PointCloud target = apdgicp_cloud(mine_scan_R(4), cfg, &target_tree);
+  const PointCloud source = apdgicp_cloud(mine_scan_R(), cfg, &source_tree);
+  RegistrationResult res;
+  for (auto _ : state) {
+    GicpFactor factor(target, target_tree, source, cfg.registration.max_correspondence_distance_m);
+    benchmark::DoNotOptimize(res = register_scan(factor, Iso3::Identity(), cfg.registration));
+  }
+  state.counters["iterations"] = res.iterations;
+  state.counters["points"] = static_cast<double>(source.size());
+}
+BENCHMARK(BM_RegistrationGicp)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace raydar
