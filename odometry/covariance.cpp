@@ -27,15 +27,25 @@ Mat3 plane_regularized(const Mat3& sample_cov) {
 
 Mat3 sample_covariance(const std::vector<Vec3>& points, const std::size_t* idx, std::size_t n, const Vec3& origin) {
   // Moments about a nearby origin: E[ppᵀ] − μμᵀ loses digits when the points are far from 0.
+  // Only the six distinct second moments are summed (d_a·d_b is d_b·d_a bit for bit, so the
+  // matrix is what the full outer products give).
   Vec3 mean = Vec3::Zero();
-  Mat3 second = Mat3::Zero();
+  double xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
     const Vec3 d = points[idx[j]] - origin;
     mean += d;
-    second.noalias() += d * d.transpose();
+    xx += d.x() * d.x();
+    xy += d.x() * d.y();
+    xz += d.x() * d.z();
+    yy += d.y() * d.y();
+    yz += d.y() * d.z();
+    zz += d.z() * d.z();
   }
-  mean /= static_cast<double>(n);
-  return second / static_cast<double>(n) - mean * mean.transpose();
+  const double count = static_cast<double>(n);
+  mean /= count;
+  Mat3 c;
+  c << xx / count, xy / count, xz / count, xy / count, yy / count, yz / count, xz / count, yz / count, zz / count;
+  return c - mean * mean.transpose();
 }
 
 Vec3 normal_of(const Mat3& sample_cov) {

@@ -120,6 +120,13 @@ void BM_RegistrationCovariances(benchmark::State& state) {
 }
 BENCHMARK(BM_RegistrationCovariances)->Unit(benchmark::kMillisecond);
 
+// The k-d tree over one downsampled scan.
+void BM_RegistrationTreeBuild(benchmark::State& state) {
+  const std::vector<Vec3> pts = voxel_downsample(mine_scan_R(), 0.25);
+  for (auto _ : state) benchmark::DoNotOptimize(KdTree(pts));
+}
+BENCHMARK(BM_RegistrationTreeBuild)->Unit(benchmark::kMillisecond);
+
 // APDGICP's registration alone (association, linearisation, LM) of the middle scan against the
 // scan four before it, as a keyframe, from the identity.
 void BM_RegistrationGicp(benchmark::State& state) {
