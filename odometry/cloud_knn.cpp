@@ -107,7 +107,8 @@ struct Selection {
 };
 
 // The k nearest candidates of block point jq (at q; the block holds ≥ k points) in canonical order,
-// into idx/d2. `guess` (> 0) is a squared distance near the expected k-th one, tried first.
+// into idx/d2. [guess_lo, guess_hi] brackets the expected k-th squared distance and is tried first
+// (0, 0: no guess).
 void select_k(const Block& b, std::size_t jq, const Vec3& q, std::size_t k, double guess_lo, double guess_hi, Selection& s,
               std::size_t* idx, double* d2) {
   const std::size_t nc = b.points.size();
