@@ -74,14 +74,11 @@ struct Block {
       points.insert(points.end(), runs.points.begin() + runs.start[u], runs.points.begin() + runs.start[u + 1]);
       ids.insert(ids.end(), runs.ids.begin() + runs.start[u], runs.ids.begin() + runs.start[u + 1]);
     };
-    add(static_cast<std::uint32_t>(v));
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const std::uint32_t u = runs.index.find(voxel_key(runs.coord[v] + VoxelCoord(dx, dy, dz)));
-          if (u != VoxelHashIndex::kNone) add(u);
-        }
+    for_each_voxel_around(runs.coord[v], [&](const VoxelCoord& c) {
+      const std::uint32_t u = runs.index.find(voxel_key(c));
+      if (u != VoxelHashIndex::kNone) add(u);
+      return false;
+    });
     const Vec3 o = (runs.coord[v].cast<double>() + Vec3::Constant(0.5)) * cell_m;
     x.resize(points.size());
     y.resize(points.size());

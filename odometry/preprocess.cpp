@@ -44,17 +44,16 @@ std::vector<Vec3> remove_radius_outliers(const std::vector<Vec3>& points, double
   const auto has_neighbors = [&](std::size_t i) {
     const VoxelCoord c = voxel_of(points[i], inv);
     int n = 0;
-    // The point's own voxel first (o = 13 is offset (0, 0, 0)): it usually holds a neighbour, and
-    // the count stops as soon as it reaches min_neighbors.
-    for (int s = 0; s < 27; ++s) {
-      const int o = s == 0 ? 13 : s <= 13 ? s - 1 : s;
-      const std::uint64_t key = voxel_key(c + VoxelCoord(o / 9 - 1, o / 3 % 3 - 1, o % 3 - 1));
+    // The point's own voxel first: it usually holds a neighbour, and the count stops as soon as it
+    // reaches min_neighbors.
+    return for_each_voxel_around(c, [&](const VoxelCoord& u) {
+      const std::uint64_t key = voxel_key(u);
       std::uint32_t j = first.find(key);
-      if (j == VoxelHashIndex::kNone) continue;
+      if (j == VoxelHashIndex::kNone) return false;
       for (; j < sorted.size() && sorted[j].first == key; ++j)
         if (sorted[j].second != i && (points[sorted[j].second] - points[i]).squaredNorm() <= r2 && ++n >= min_neighbors) return true;
-    }
-    return false;
+      return false;
+    });
   };
   std::vector<Vec3> out;
   out.reserve(points.size());

@@ -34,6 +34,18 @@ inline std::uint64_t voxel_key(const VoxelCoord& c) {
          ((static_cast<std::uint64_t>(c.y() + kOffset) & kMask) << 21) | (static_cast<std::uint64_t>(c.z() + kOffset) & kMask);
 }
 
+// The 27 voxels around c, c itself first, then the other 26 in (dx, dy, dz) order: a search that
+// can stop early (visit returns true) usually stops in c. Returns whether a visit stopped it.
+template <class Visit>
+bool for_each_voxel_around(const VoxelCoord& c, Visit&& visit) {
+  if (visit(c)) return true;
+  for (std::int64_t dx = -1; dx <= 1; ++dx)
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dz = -1; dz <= 1; ++dz)
+        if ((dx != 0 || dy != 0 || dz != 0) && visit(VoxelCoord(c + VoxelCoord(dx, dy, dz)))) return true;
+  return false;
+}
+
 // A hash for packed voxel keys (the packed bits are very regular; mix them before bucketing).
 struct VoxelKeyHash {
   std::size_t operator()(std::uint64_t k) const noexcept {
