@@ -1,8 +1,9 @@
-// Per-scan cost of each scan-matching method on real simulated scans: the first kReplayScans scans
-// of scenarios/mine_short.yaml (Hugin A3 in the mine, ~8 600 points per scan) and
+// Per-scan cost of each scan-matching method on real simulated scans: every scan of
+// scenarios/mine_short.yaml (Hugin A3 in the mine, 1 401 scans, ~8 400 points per scan) and of
 // scenarios/forest_short.yaml, simulated once in the fixture by the same pipeline as `raydar run`
-// (world, drive, SimulatedSource), replayed through a fresh method on one core. One iteration is the
-// whole replay; `s_per_scan` is its CPU time per scan (printed with an SI prefix, 3.3m = 3.3 ms) (issue #20's goal: ≤ 3.3 ms in the mine,
+// (world, drive, SimulatedSource), replayed through a fresh method on one core. The whole run, not its
+// start: the first 20 s, with the local maps still filling, cost a scan matcher 1.2–1.7× less per
+// scan than the run as a whole (docs/ODOMETRY_SCAN_MATCHING.md). One iteration is the whole replay; `s_per_scan` is its CPU time per scan (printed with an SI prefix, 3.3m = 3.3 ms) (issue #20's goal: ≤ 3.3 ms in the mine,
 // ≤ 6.7 ms in the forest). Also the core pieces on one scan.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -23,7 +24,7 @@
 namespace raydar {
 namespace {
 
-constexpr std::size_t kReplayScans = 320;  // 20 s at the Hugin's 16 Hz
+constexpr std::size_t kPieceScan = 160;  // the scan the pieces run on: 10 s into the mine replay
 
 struct Replay {
   std::vector<MeasurementEvent> events;  // IMU and radar in arrival order, as the suite gets them
@@ -31,7 +32,7 @@ struct Replay {
   std::size_t scans = 0, points = 0;
 };
 
-// The scenario's measurement stream up to its kReplayScans-th scan (seed 1), simulated once.
+// The scenario's whole measurement stream (seed 1), simulated once.
 const Replay& replay(const std::string& scenario) {
   static std::map<std::string, Replay> cache;
   auto it = cache.find(scenario);
@@ -43,7 +44,7 @@ const Replay& replay(const std::string& scenario) {
   Replay r;
   r.calib = source.calibration();
   MeasurementEvent ev;
-  while (r.scans < kReplayScans && source.next(ev)) {
+  while (source.next(ev)) {
     if (ev.kind == MeasurementEvent::Kind::radar) {
       ev.scan.truth.clear();  // odometry never reads it
       ++r.scans;
@@ -92,12 +93,12 @@ RAYDAR_SCAN_MATCHER_BENCH(forest_short, apdgicp_imu_prior);
 RAYDAR_SCAN_MATCHER_BENCH(forest_short, ndt);
 #undef RAYDAR_SCAN_MATCHER_BENCH
 
-// A radar scan of the mine replay, for the pieces: the middle one, or `before` scans earlier.
+// A radar scan of the mine replay, for the pieces: the kPieceScan-th, or `before` scans earlier.
 std::vector<Vec3> mine_scan_R(std::size_t before = 0) {
   const Replay& r = replay("mine_short");
   std::size_t k = 0;
   for (const MeasurementEvent& e : r.events)
-    if (e.kind == MeasurementEvent::Kind::radar && ++k == r.scans / 2 - before) return radar_points_R(e.scan);
+    if (e.kind == MeasurementEvent::Kind::radar && ++k == kPieceScan - before) return radar_points_R(e.scan);
   return {};
 }
 
