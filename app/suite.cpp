@@ -12,6 +12,7 @@
 #include "odometry/methods.hpp"
 #include "odometry/metrics.hpp"
 #include "odometry/nees.hpp"
+#include "odometry/scan_products.hpp"
 #include "app/json_stats.hpp"
 #include "sim/error.hpp"
 #include "sim/so3.hpp"
@@ -76,16 +77,25 @@ void OdometrySuite::add_external(const std::string& id, std::vector<OdometryEsti
 void OdometrySuite::feed(const std::vector<MeasurementEvent>& events) {
   const bool any_user = std::any_of(runs_.begin(), runs_.end(), [](const Run& r) { return r.user; });
   const std::vector<MeasurementEvent> stripped = any_user ? without_truth(events) : std::vector<MeasurementEvent>{};
+  // What the built-in methods derive from a scan alone is made once per scan and shared among them
+  // (odometry/scan_products.hpp); a user's method gets none.
+  std::vector<std::unique_ptr<ScanProducts>> products(events.size());
+  for (std::size_t j = 0; j < events.size(); ++j)
+    if (events[j].kind == MeasurementEvent::Kind::radar) products[j] = std::make_unique<ScanProducts>(events[j].scan);
   tbb::parallel_for(std::size_t(0), runs_.size(), [&](std::size_t i) {
     Run& m = runs_[i];
     if (!m.method) return;  // an external method reads the stream from disk
     const std::vector<MeasurementEvent>& own = m.user && !stripped.empty() ? stripped : events;
     const auto t0 = Clock::now();
-    for (const MeasurementEvent& e : own) {
+    for (std::size_t j = 0; j < own.size(); ++j) {
+      const MeasurementEvent& e = own[j];
       if (e.kind == MeasurementEvent::Kind::imu) {
         m.method->add_imu(e.imu);
       } else {
-        if (auto est = m.method->add_radar(e.scan)) m.estimates.push_back(*est);
+        if (!m.user) m.method->share_products(products[j].get());
+        std::optional<OdometryEstimate> est = m.method->add_radar(e.scan);
+        m.method->share_products(nullptr);
+        if (est) m.estimates.push_back(*est);
         ++m.scans;
       }
     }

@@ -84,6 +84,8 @@ struct EgoVelocityConfig {
   // alone would make them has no positive definite M and is rejected as kSigmaTooLarge).
   enum class OdrCovariance : std::uint8_t { kOdrpack, kErrorsInVariables };
   OdrCovariance odr_covariance = OdrCovariance::kOdrpack;
+
+  bool operator==(const EgoVelocityConfig&) const = default;
 };
 
 enum class EgoVelocityStatus : std::uint8_t {

@@ -117,6 +117,8 @@ struct RadarCovarianceModel {
   // An Intended point's GICP covariance: its PLANE covariance C_plane (unit normal n, or n = 0 for
   // an identity covariance without shape, which gets C_plane + C_r) with C_r(p) folded in by `fusion`.
   Mat3 fused(const Mat3& C_plane, const Vec3& n, const Vec3& p) const;
+
+  bool operator==(const RadarCovarianceModel&) const = default;
 };
 
 // GICP: r = T a − b, M = (C_b + R C_a Rᵀ)⁻¹ for the nearest target point b (fast_gicp). With a

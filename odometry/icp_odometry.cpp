@@ -20,7 +20,7 @@ Iso3 IcpOdometry::guess_increment_B() const {
 
 ScanMatcher::Match IcpOdometry::match(const RadarScan& scan) {
   const Iso3 T_prior = started_ ? Iso3(T_W_B_ * guess_increment_B()) : prior_pose();
-  const std::vector<Vec3> source_B = transformed(preprocess(radar_points_R(scan), cfg_.preprocess), calib_.T_B_radar);
+  const std::vector<Vec3> source_B = transformed(*preprocessed_scan(scan, cfg_.preprocess, products_), calib_.T_B_radar);
   bool fresh = true;
   Iso3 T = T_prior;
   if (!map_.empty()) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "odometry/scan_products.hpp"
 #include "sim/so3.hpp"
 
 namespace raydar {
@@ -47,8 +48,18 @@ std::optional<OdometryEstimate> ImuDoppler::add_radar(const RadarScan& scan) {
   const Vec3 omega_B = R_B_S * imu->gyro_rps;
 
   // A per-scan child stream keeps RANSAC draws independent of how many scans came before.
-  Rng rng = rng_.child(scan.seq);
-  last_ev_ = estimate_ego_velocity(scan, cfg_.ego, rng);
+  // Shared with every method that runs this dead reckoning on the scan (the scan matchers' priors):
+  // the fit is a function of the scan, the configuration and the stream alone.
+  struct Key {
+    EgoVelocityConfig cfg;
+    Rng rng;
+    bool operator==(const Key&) const = default;
+  };
+  const Key key{cfg_.ego, rng_.child(scan.seq)};
+  last_ev_ = *shared_product<EgoVelocityResult>(products_, scan, key, [&] {
+    Rng rng = key.rng;
+    return estimate_ego_velocity(scan, key.cfg, rng);
+  });
   const bool fresh = last_ev_.ok();
   Vec3 v_W = v_W_;  // a failed scan holds the previous velocity (constant-velocity assumption)
   if (fresh) {

@@ -1,6 +1,7 @@
 #include "odometry/keyframe_odometry.hpp"
 
 #include "odometry/covariance.hpp"
+#include "odometry/scan_products.hpp"
 #include "sim/so3.hpp"
 
 namespace raydar {
@@ -8,29 +9,48 @@ namespace raydar {
 KeyframeOdometry::KeyframeOdometry(std::string id, KeyframeOdometryConfig cfg, std::uint64_t seed)
     : ScanMatcher(cfg.prior, seed, cfg.divergence_streak), id_(std::move(id)), cfg_(cfg) {}
 
-PointCloud apdgicp_cloud(const std::vector<Vec3>& points_R, const KeyframeOdometryConfig& cfg, KdTree* tree) {
-  PointCloud c;
-  c.points = preprocess(points_R, cfg.preprocess);
-  *tree = KdTree(c.points);
-  if (cfg.radar.axes == RadarCovarianceModel::Axes::Intended) {
+ScanCloud apdgicp_scan_cloud(std::vector<Vec3> points_R, int covariance_knn, const RadarCovarianceModel& radar) {
+  ScanCloud s;
+  PointCloud& c = s.cloud;
+  c.points = std::move(points_R);
+  s.tree = KdTree(c.points);
+  if (radar.axes == RadarCovarianceModel::Axes::Intended) {
     // Each point's measurement spread in its own sensor frame, folded in once (the APDGICP term
     // computed where it physically applies; see RadarCovarianceModel::Fusion in factors.hpp).
     std::vector<Vec3> normals;
-    c.covs = estimate_plane_covariances(c.points, *tree, cfg.covariance_knn, &normals);
-    for (std::size_t i = 0; i < c.size(); ++i) c.covs[i] = cfg.radar.fused(c.covs[i], normals[i], c.points[i]);
+    c.covs = estimate_plane_covariances(c.points, s.tree, covariance_knn, &normals);
+    for (std::size_t i = 0; i < c.size(); ++i) c.covs[i] = radar.fused(c.covs[i], normals[i], c.points[i]);
   } else {
     // As coded: the radar term is added at each association instead (GicpFactor).
-    c.covs = estimate_plane_covariances(c.points, *tree, cfg.covariance_knn);
+    c.covs = estimate_plane_covariances(c.points, s.tree, covariance_knn);
   }
-  return c;
+  return s;
+}
+
+PointCloud apdgicp_cloud(const std::vector<Vec3>& points_R, const KeyframeOdometryConfig& cfg, KdTree* tree) {
+  ScanCloud s = apdgicp_scan_cloud(preprocess(points_R, cfg.preprocess), cfg.covariance_knn, cfg.radar);
+  *tree = std::move(s.tree);
+  return std::move(s.cloud);
 }
 
 KeyframeOdometry::Frame KeyframeOdometry::make_frame(const RadarScan& scan) const {
+  // Both APDGICP methods make the same cloud of a scan, and NDT the same preprocessed points, so
+  // they are made once per scan when the suite shares its products (odometry/scan_products.hpp).
   Frame f;
+  const std::shared_ptr<const std::vector<Vec3>> points = preprocessed_scan(scan, cfg_.preprocess, products_);
   if (cfg_.matcher == KeyframeOdometryConfig::Matcher::Apdgicp) {
-    f.cloud = apdgicp_cloud(radar_points_R(scan), cfg_, &f.tree);
+    struct Key {
+      PreprocessConfig preprocess;
+      int covariance_knn;
+      RadarCovarianceModel radar;
+      bool operator==(const Key&) const = default;
+    };
+    f.scan = shared_product<ScanCloud>(products_, scan, Key{cfg_.preprocess, cfg_.covariance_knn, cfg_.radar},
+                                       [&] { return apdgicp_scan_cloud(*points, cfg_.covariance_knn, cfg_.radar); });
   } else {
-    f.cloud.points = preprocess(radar_points_R(scan), cfg_.preprocess);
+    auto s = std::make_shared<ScanCloud>();
+    s->cloud.points = *points;
+    f.scan = std::move(s);
   }
   return f;
 }
@@ -49,8 +69,8 @@ ScanMatcher::Match KeyframeOdometry::match(const RadarScan& scan) {
   } else {
     fresh = track(std::move(frame));
   }
-  if (keyframe_ && cfg_.matcher == KeyframeOdometryConfig::Matcher::Ndt && keyframe_->ndt.size() == 0 && !keyframe_->cloud.empty())
-    keyframe_->ndt = GaussianVoxelMap(keyframe_->cloud.points, cfg_.ndt);
+  if (keyframe_ && cfg_.matcher == KeyframeOdometryConfig::Matcher::Ndt && keyframe_->ndt.size() == 0 && !keyframe_->cloud().empty())
+    keyframe_->ndt = GaussianVoxelMap(keyframe_->cloud().points, cfg_.ndt);
   return {T_W_Rkf_ * prev_trans_ * T_B_R.inverse(), fresh};
 }
 
@@ -61,10 +81,10 @@ bool KeyframeOdometry::track(std::unique_ptr<Frame> frame) {
   const double max_d = cfg_.registration.max_correspondence_distance_m;
   if (cfg_.matcher == KeyframeOdometryConfig::Matcher::Apdgicp) {
     const RadarCovarianceModel* as_coded = cfg_.radar.axes == RadarCovarianceModel::Axes::AsCoded ? &cfg_.radar : nullptr;
-    GicpFactor factor(kf.cloud, kf.tree, frame->cloud, max_d, as_coded);
+    GicpFactor factor(kf.cloud(), kf.scan->tree, frame->cloud(), max_d, as_coded);
     last_ = register_scan(factor, guess, cfg_.registration);
   } else {
-    NdtFactor factor(kf.ndt, frame->cloud.points, cfg_.ndt_outlier_ratio);
+    NdtFactor factor(kf.ndt, frame->cloud().points, cfg_.ndt_outlier_ratio);
     last_ = register_scan(factor, guess, cfg_.registration);
   }
   const bool fresh = last_.converged && within_bounds(last_.T);

@@ -59,9 +59,17 @@ struct KeyframeOdometryConfig {
   ImuDopplerConfig prior;
 };
 
-// One scan's APDGICP cloud from its radar-frame points: preprocessing, the k-NN PLANE covariances
+// A scan's cloud in the radar frame and, for APDGICP, the k-d tree over its points.
+struct ScanCloud {
+  PointCloud cloud;
+  KdTree tree;
+};
+
+// One scan's APDGICP cloud from its preprocessed radar-frame points: the k-NN PLANE covariances
 // and, with Intended axes, each point's radar covariance folded in (RadarCovarianceModel::fused).
-// `tree` is rebuilt over the returned points (it stays valid when the cloud is moved).
+ScanCloud apdgicp_scan_cloud(std::vector<Vec3> points_R, int covariance_knn, const RadarCovarianceModel& radar);
+// The same from raw radar-frame points, preprocessed first by cfg.preprocess; `tree` is rebuilt
+// over the returned points (it stays valid when the cloud is moved).
 PointCloud apdgicp_cloud(const std::vector<Vec3>& points_R, const KeyframeOdometryConfig& cfg, KdTree* tree);
 
 class KeyframeOdometry : public ScanMatcher {
@@ -73,9 +81,9 @@ class KeyframeOdometry : public ScanMatcher {
 
  private:
   struct Frame {
-    PointCloud cloud;  // radar frame
-    KdTree tree;       // APDGICP target search
-    GaussianVoxelMap ndt;
+    std::shared_ptr<const ScanCloud> scan;  // radar frame; shared with the methods that made the same
+    GaussianVoxelMap ndt;                   // NDT, once the frame is the keyframe
+    const PointCloud& cloud() const { return scan->cloud; }
   };
   Frame make_frame(const RadarScan& scan) const;
   Match match(const RadarScan& scan) override;

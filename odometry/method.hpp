@@ -28,6 +28,8 @@ struct OdometryEstimate {
   bool fresh = true;
 };
 
+class ScanProducts;  // odometry/scan_products.hpp
+
 class OdometryMethod {
  public:
   virtual ~OdometryMethod() = default;
@@ -40,6 +42,15 @@ class OdometryMethod {
   // The method's own verdict that it lost track (e.g. a streak of failed registrations); the
   // pipeline also applies its APE rule (docs/RUN.md).
   virtual bool diverged() const { return false; }
+
+  // The products of the scan the next add_radar() gets, shared with the other methods fed the same
+  // scan (odometry/scan_products.hpp), or nullptr. A built-in method takes what it needs from them
+  // instead of making it again; other methods may ignore them. The suite sets them around each
+  // add_radar() call, from the method's own task.
+  void share_products(ScanProducts* products) { products_ = products; }
+
+ protected:
+  ScanProducts* products_ = nullptr;
 };
 
 }  // namespace raydar

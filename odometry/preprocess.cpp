@@ -1,5 +1,8 @@
 #include "odometry/preprocess.hpp"
 
+#include "odometry/point_cloud.hpp"
+#include "odometry/scan_products.hpp"
+
 #include "sim/voxel_hash_index.hpp"
 #include "sim/voxel_utils.hpp"
 
@@ -67,6 +70,11 @@ std::vector<Vec3> preprocess(const std::vector<Vec3>& points, const PreprocessCo
   if (cfg.voxel_m > 0.0) out = voxel_downsample(out, cfg.voxel_m);
   if (cfg.outlier_radius_m > 0.0) out = remove_radius_outliers(out, cfg.outlier_radius_m, cfg.outlier_min_neighbors);
   return out;
+}
+
+std::shared_ptr<const std::vector<Vec3>> preprocessed_scan(const RadarScan& scan, const PreprocessConfig& cfg,
+                                                           ScanProducts* products) {
+  return shared_product<std::vector<Vec3>>(products, scan, cfg, [&] { return preprocess(radar_points_R(scan), cfg); });
 }
 
 }  // namespace raydar

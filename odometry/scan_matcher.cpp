@@ -26,7 +26,9 @@ std::optional<OdometryEstimate> ScanMatcher::add_radar(const RadarScan& scan) {
 
 void ScanMatcher::advance_prior(const RadarScan& scan) {
   // Dead reckoning first: its pose at this scan (held when it has no attitude yet).
+  prior_.share_products(products_);
   const std::optional<OdometryEstimate> dr = prior_.add_radar(scan);
+  prior_.share_products(nullptr);
   if (D_) D_prev_ = D_;
   D_ = dr ? std::optional<Iso3>(make_iso(dr->q_W_B, dr->p_W)) : std::nullopt;
 }

@@ -27,6 +27,9 @@ class Rng {
   bool bernoulli(double p) { return uniform() < p; }
   std::uint64_t poisson(double mean);
 
+  // Equal generators draw the same numbers from here on.
+  bool operator==(const Rng&) const = default;
+
  private:
   // The rest of normal() when the first draw (layer i, signed uniform u) is not inside its layer.
   double normal_slow(int i, double u);
