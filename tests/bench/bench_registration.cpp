@@ -10,6 +10,8 @@
 
 #include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "app/scenario.hpp"
 #include "app/simulated_source.hpp"
@@ -18,8 +20,10 @@
 #include "odometry/factors.hpp"
 #include "odometry/keyframe_odometry.hpp"
 #include "odometry/kdtree.hpp"
+#include "odometry/methods.hpp"
 #include "odometry/preprocess.hpp"
 #include "odometry/scan_matching_methods.hpp"
+#include "odometry/scan_products.hpp"
 
 namespace raydar {
 namespace {
@@ -92,6 +96,42 @@ RAYDAR_SCAN_MATCHER_BENCH(forest_short, apdgicp);
 RAYDAR_SCAN_MATCHER_BENCH(forest_short, apdgicp_imu_prior);
 RAYDAR_SCAN_MATCHER_BENCH(forest_short, ndt);
 #undef RAYDAR_SCAN_MATCHER_BENCH
+
+// imu_doppler and the five scan matchers fed the mine replay together on one core, each scan to
+// each method in turn as the suite feeds them, without (/0) or with (/1) one ScanProducts per scan
+// (odometry/scan_products.hpp): what making the shared products once saves. `s_per_scan` is the
+// six methods' CPU time per scan.
+void BM_ScanMatchersTogether(benchmark::State& state) {
+  const bool share = state.range(0) != 0;
+  const Replay& r = replay("mine_short");
+  tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
+  const Config cfg = Config::from_string("{}", "bench");
+  const std::vector<std::string> ids = {"imu_doppler", "icp", "icp_4dof", "apdgicp", "apdgicp_imu_prior", "ndt"};
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<std::unique_ptr<OdometryMethod>> methods;
+    for (const std::string& id : ids) {
+      methods.push_back(make_method(id, cfg.root().section(id), 1));
+      methods.back()->set_calibration(r.calib);
+    }
+    state.ResumeTiming();
+    for (const MeasurementEvent& e : r.events) {
+      if (e.kind == MeasurementEvent::Kind::imu) {
+        for (auto& m : methods) m->add_imu(e.imu);
+        continue;
+      }
+      ScanProducts products(e.scan);
+      for (auto& m : methods) {
+        if (share) m->share_products(&products);
+        benchmark::DoNotOptimize(m->add_radar(e.scan));
+        m->share_products(nullptr);
+      }
+    }
+  }
+  const double scans = static_cast<double>(r.scans) * static_cast<double>(state.iterations());
+  state.counters["s_per_scan"] = benchmark::Counter(scans, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ScanMatchersTogether)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // A radar scan of the mine replay, for the pieces: the kPieceScan-th, or `before` scans earlier.
 std::vector<Vec3> mine_scan_R(std::size_t before = 0) {
