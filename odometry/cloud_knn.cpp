@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/float_distances.hpp"
 #include "sim/voxel_hash_index.hpp"
 #include "sim/voxel_utils.hpp"
 
@@ -42,30 +43,20 @@ struct VoxelRuns {
 // Slack on the block's inner radius for the rounding of ⌊p / cell⌋ at voxel faces.
 constexpr double kFaceSlack_m = 1e-9;
 
-// Single-precision pre-filter (exact; tests in odometry_knn_test). A block's candidates are kept
-// as float offsets from the block's centre o, in one array per axis, so a point's distances to all
-// of them run four lanes at a time. With B ≥ every |p_a − o_a| of the block and u = 2⁻²⁴, a float
-// squared distance f differs from the exact double one d by at most 85·u·B²: the offsets and their
-// difference are off by ≤ 4uB per axis, each square by ≤ 20uB², the two float additions by ≤ 24uB²
-// (d itself is within 2⁻⁵³-relative of the real value). kFloatSlack covers 128·u·B²; the floor
-// covers underflow. If k candidates have f ≤ t, the exact k-th distance is ≤ t + slack, so every
-// candidate of the exact answer has f ≤ t + 2·slack: only those go on to the exact selection.
-constexpr double kFloatSlack = 0x1p-17;
-constexpr double kFloatFloor_m2 = 0x1p-100;
+// Single-precision pre-filter (exact; sim/float_distances.hpp, tests in odometry_knn_test): if k
+// candidates have f ≤ t, the exact k-th distance is ≤ t + slack, so every candidate of the exact
+// answer has f ≤ t + 2·slack: only those go on to the exact selection.
 // The bisection of t stops when at most k + this many candidates have f ≤ t. [modelling choice:
 // speed only, measured on mine scans with raydar_bench; the answer does not depend on it]
 constexpr std::size_t kSurplus = 8;
-// Buckets of the counting sort that pre-orders the survivors by f.
-constexpr std::uint32_t kBuckets = 64;
 
 // One voxel's candidates: its own points first, then those of the 26 voxels around it (the order
 // does not reach the answer: the selection orders by distance and index).
 struct Block {
   std::vector<Vec3> points;
   std::vector<std::size_t> ids;
-  std::vector<float> x, y, z;  // offsets from the block's centre
-  double slack_m2 = 0.0;       // bound on |f − d| for any two of its points
-  float all_m2 = 0.0f;         // bound on every f
+  FloatOffsets off;      // offsets from the block's centre
+  float all_m2 = 0.0f;  // bound on every f
 
   void gather(const VoxelRuns& runs, std::size_t v, double cell_m) {
     points.clear();
@@ -80,18 +71,8 @@ struct Block {
       return false;
     });
     const Vec3 o = (runs.coord[v].cast<double>() + Vec3::Constant(0.5)) * cell_m;
-    x.resize(points.size());
-    y.resize(points.size());
-    z.resize(points.size());
-    double B = 0.0;
-    for (std::size_t m = 0; m < points.size(); ++m) {
-      const Vec3 d = points[m] - o;
-      B = std::max(B, d.cwiseAbs().maxCoeff());
-      x[m] = static_cast<float>(d.x());
-      y[m] = static_cast<float>(d.y());
-      z[m] = static_cast<float>(d.z());
-    }
-    slack_m2 = kFloatSlack * B * B + kFloatFloor_m2;
+    off.assign(points.data(), points.size(), o);
+    const double B = off.bound_m, slack_m2 = off.slack_m2;
     all_m2 = static_cast<float>(13.0 * B * B + 2.0 * slack_m2);  // 12B² is the largest real distance
   }
 };
@@ -109,12 +90,7 @@ struct Selection {
 void select_k(const Block& b, std::size_t jq, const Vec3& q, std::size_t k, double guess_lo, double guess_hi, Selection& s,
               std::size_t* idx, double* d2) {
   const std::size_t nc = b.points.size();
-  s.f.resize(nc);
-  const float qx = b.x[jq], qy = b.y[jq], qz = b.z[jq];
-  for (std::size_t m = 0; m < nc; ++m) {
-    const float ex = b.x[m] - qx, ey = b.y[m] - qy, ez = b.z[m] - qz;
-    s.f[m] = ex * ex + ey * ey + ez * ez;
-  }
+  b.off.squared_distances(b.off.x[jq], b.off.y[jq], b.off.z[jq], s.f);
   // A float threshold t with k ≤ #{f ≤ t} ≤ k + kSurplus, bisected with branch-free counts from
   // the caller's bracket (the answer needs only #{f ≤ t} ≥ k, which every accepted probe has).
   float lo = 0.0f, hi = b.all_m2;
@@ -133,30 +109,13 @@ void select_k(const Block& b, std::size_t jq, const Vec3& q, std::size_t k, doub
   probe(static_cast<float>(guess_hi));
   probe(static_cast<float>(guess_lo));
   for (int it = 0; it < 12 && c_hi > k + kSurplus; ++it) probe(0.5f * (lo + hi));
-  const float keep = static_cast<float>((static_cast<double>(hi) + 2.0 * b.slack_m2) * (1.0 + 1e-6));  // rounded up
-  std::size_t ns = 0;
-  s.survivor.resize(nc);
-  for (std::size_t m = 0; m < nc; ++m) {
-    s.survivor[ns] = static_cast<std::uint32_t>(m);
-    ns += s.f[m] <= keep;  // branch-free compaction
-  }
-  // The survivors in exact (distance, index) order. An insertion sort of them as they come costs a
-  // mispredicted branch per element, so a counting sort into buckets of f orders them first (f is
-  // about uniform: the neighbours within r of a surface point grow as r²); the insertion sort on
-  // the exact keys then only swaps pairs that share a bucket or lie within the slack.
-  std::array<std::uint32_t, kBuckets + 1> start{};
-  const float scale = static_cast<float>(kBuckets) / keep;
-  s.bucket.resize(ns);
-  for (std::size_t i = 0; i < ns; ++i) {
-    s.bucket[i] = std::min(static_cast<std::uint32_t>(s.f[s.survivor[i]] * scale), kBuckets - 1);
-    ++start[s.bucket[i] + 1];
-  }
-  for (std::uint32_t u = 1; u < kBuckets; ++u) start[u] += start[u - 1];
+  const float keep = static_cast<float>((static_cast<double>(hi) + 2.0 * b.off.slack_m2) * (1.0 + 1e-6));  // rounded up
+  const std::size_t ns = compact_within(s.f, keep, s.survivor);
+  // The survivors in exact (distance, index) order: pre-ordered by f (about uniform: the neighbours
+  // within r of a surface point grow as r²), then an insertion sort on the exact keys.
   s.pick.resize(ns);
-  for (std::size_t i = 0; i < ns; ++i) {
-    const std::uint32_t m = s.survivor[i];
-    s.pick[start[s.bucket[i]]++] = {sq_dist(q, b.points[m]), b.ids[m]};
-  }
+  bucket_order(s.f, s.survivor.data(), ns, keep, s.bucket,
+               [&](std::uint32_t pos, std::uint32_t m) { s.pick[pos] = {sq_dist(q, b.points[m]), b.ids[m]}; });
   for (std::size_t i = 1; i < ns; ++i) {
     const auto p = s.pick[i];
     std::size_t j = i;

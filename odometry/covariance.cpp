@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "odometry/cloud_knn.hpp"
+#include "sim/point_moments.hpp"
 
 namespace raydar {
 
@@ -27,24 +28,9 @@ Mat3 plane_regularized(const Mat3& sample_cov) {
 
 Mat3 sample_covariance(const std::vector<Vec3>& points, const std::size_t* idx, std::size_t n, const Vec3& origin) {
   // Moments about a nearby origin: E[ppᵀ] − μμᵀ loses digits when the points are far from 0.
-  // Only the six distinct second moments are summed (d_a·d_b is d_b·d_a bit for bit, so the
-  // matrix is what the full outer products give).
-  Vec3 mean = Vec3::Zero();
-  double xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
-  for (std::size_t j = 0; j < n; ++j) {
-    const Vec3 d = points[idx[j]] - origin;
-    mean += d;
-    xx += d.x() * d.x();
-    xy += d.x() * d.y();
-    xz += d.x() * d.z();
-    yy += d.y() * d.y();
-    yz += d.y() * d.z();
-    zz += d.z() * d.z();
-  }
-  const double count = static_cast<double>(n);
-  mean /= count;
-  Mat3 c;
-  c << xx / count, xy / count, xz / count, xy / count, yy / count, yz / count, xz / count, yz / count, zz / count;
+  Vec3 mean;
+  const Mat3 c = scatter_about(n, origin, [&](std::size_t j) -> const Vec3& { return points[idx[j]]; }, &mean) / static_cast<double>(n);
+  mean /= static_cast<double>(n);
   return c - mean * mean.transpose();
 }
 

@@ -10,6 +10,8 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "sim/float_distances.hpp"
+#include "sim/point_moments.hpp"
 #include "sim/voxel_hash_index.hpp"
 #include "sim/voxel_utils.hpp"
 
@@ -69,11 +71,7 @@ double point_to_plane(const Vec3& q, const std::vector<Vec3>& pts, const std::ve
   Vec3 mean = Vec3::Zero();
   for (std::size_t j = 0; j < k; ++j) mean += pts[nb[j].second];
   mean /= static_cast<double>(k);
-  Mat3 cov = Mat3::Zero();
-  for (std::size_t j = 0; j < k; ++j) {
-    const Vec3 d = pts[nb[j].second] - mean;
-    cov += d * d.transpose();
-  }
+  const Mat3 cov = scatter_about(k, mean, [&](std::size_t j) -> const Vec3& { return pts[nb[j].second]; });
   const Eigen::SelfAdjointEigenSolver<Mat3> es(cov);
   return std::abs(es.eigenvectors().col(0).dot(q - mean));
 }
@@ -92,63 +90,84 @@ ScanRealism scan_realism(const std::vector<Vec3>& prev_S, const std::vector<Vec3
   for (const Vec3& c : curr_S) queries.push_back(T_prev_curr * c);
   const std::size_t k_max = static_cast<std::size_t>(std::max(cfg.plane_neighbours, 1));
   const double r2 = radius * radius;
-  // Per query cell, on whichever thread takes it: its candidates, and per query its nearest
-  // k_max within the radius in (squared distance, index) order, kept by insertion.
+  // Per query cell, on whichever thread takes it: its candidates (and their float offsets from the
+  // cell's centre), and per query its nearest k_max within the radius in (squared distance,
+  // index) order, kept by insertion.
   struct Scratch {
     std::vector<Vec3> cand;
     std::vector<std::uint32_t> cand_index;
-    std::vector<double> d2;
-    std::vector<std::uint32_t> within;
+    FloatOffsets off;
+    std::vector<float> f;
+    std::vector<std::uint32_t> survivor, bucket, ordered;
     std::vector<std::pair<double, std::uint32_t>> nb;
   };
-  std::vector<std::vector<KeyedPoint>> cells;  // the query cells, in key order
-  for_each_voxel(queries, grid.inverse_cell(), [&](std::span<const KeyedPoint> run) { cells.emplace_back(run.begin(), run.end()); });
-  std::vector<std::size_t> repeated_in(cells.size(), 0);
-  std::vector<std::vector<double>> dist_in(cells.size());
+  std::vector<std::uint32_t> order;       // the queries cell by cell, the cells in key order
+  std::vector<std::uint32_t> cell_begin;  // cell → its first query in order (one past the last's end)
+  order.reserve(queries.size());
+  for_each_voxel(queries, grid.inverse_cell(), [&](std::span<const KeyedPoint> run) {
+    cell_begin.push_back(static_cast<std::uint32_t>(order.size()));
+    for (const KeyedPoint& kp : run) order.push_back(kp.second);
+  });
+  const std::size_t n_cells = cell_begin.size();
+  cell_begin.push_back(static_cast<std::uint32_t>(order.size()));
+  std::vector<std::size_t> repeated_in(n_cells, 0);
+  std::vector<double> dist_of(order.size(), 0.0);  // by position in order, where planar
+  std::vector<unsigned char> planar(order.size(), 0);
   tbb::enumerable_thread_specific<Scratch> scratch;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells.size(), 64), [&](const tbb::blocked_range<std::size_t>& range) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_cells, 64), [&](const tbb::blocked_range<std::size_t>& range) {
     Scratch& s = scratch.local();
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
-      grid.gather(voxel_of(queries[cells[c].front().second], grid.inverse_cell()), s.cand, s.cand_index);
-      for (const KeyedPoint& kp : cells[c]) {
-        const Vec3& q = queries[kp.second];
-        // The candidates within the radius, compacted without a branch (a third of them pass, at
-        // random: a branch on it would mispredict every other time).
-        const std::size_t n = s.cand.size();
-        s.d2.resize(n);
-        s.within.resize(n);
-        std::size_t m = 0;
-        for (std::size_t j = 0; j < n; ++j) {
-          const double d2 = (s.cand[j] - q).squaredNorm();
-          s.d2[j] = d2;
-          s.within[m] = static_cast<std::uint32_t>(j);
-          m += d2 <= r2 ? 1 : 0;
-        }
+      const VoxelCoord cell = voxel_of(queries[order[cell_begin[c]]], grid.inverse_cell());
+      grid.gather(cell, s.cand, s.cand_index);
+      if (s.cand.empty()) continue;
+      // The float offsets from the cell's centre; their bound covers the queries' offsets too.
+      const Vec3 o = (cell.cast<double>() + Vec3::Constant(0.5)) * radius;
+      double bound = 0.0;
+      for (std::uint32_t i = cell_begin[c]; i < cell_begin[c + 1]; ++i) bound = std::max(bound, (queries[order[i]] - o).cwiseAbs().maxCoeff());
+      s.off.assign(s.cand.data(), s.cand.size(), o, bound);
+      // Every candidate within the radius has f ≤ r² + slack (rounded up).
+      const float keep = static_cast<float>((r2 + s.off.slack_m2) * (1.0 + 1e-6));
+      for (std::uint32_t i = cell_begin[c]; i < cell_begin[c + 1]; ++i) {
+        const Vec3& q = queries[order[i]];
+        const Vec3 dq = q - o;
+        s.off.squared_distances(static_cast<float>(dq.x()), static_cast<float>(dq.y()), static_cast<float>(dq.z()), s.f);
+        const std::size_t ns = compact_within(s.f, keep, s.survivor);
+        // The survivors pre-ordered by f, then the exact selection on them, nearest buckets first.
+        s.ordered.resize(ns);
+        const auto end = bucket_order(s.f, s.survivor.data(), ns, keep, s.bucket, [&](std::uint32_t pos, std::uint32_t m) { s.ordered[pos] = m; });
         s.nb.clear();
-        for (std::size_t w = 0; w < m; ++w) {
-          const std::uint32_t j = s.within[w];
-          const std::pair<double, std::uint32_t> e(s.d2[j], s.cand_index[j]);
-          if (s.nb.size() == k_max && !(e < s.nb.back())) continue;
-          if (s.nb.size() < k_max) s.nb.push_back(e);
-          std::size_t i = s.nb.size() - 1;
-          for (; i > 0 && e < s.nb[i - 1]; --i) s.nb[i] = s.nb[i - 1];
-          s.nb[i] = e;
+        for (std::uint32_t b = 0, w = 0; b < kFloatBuckets; w = end[b++]) {
+          // Every candidate of bucket b and later has d ≥ its lower edge − slack: once that passes
+          // the k-th distance held, none of them can enter.
+          if (s.nb.size() == k_max && b * static_cast<double>(keep) / kFloatBuckets * (1.0 - 1e-5) - s.off.slack_m2 > s.nb.back().first)
+            break;
+          for (; w < end[b]; ++w) {
+            const std::uint32_t j = s.ordered[w];
+            const double d2 = (s.cand[j] - q).squaredNorm();
+            if (!(d2 <= r2)) continue;
+            const std::pair<double, std::uint32_t> e(d2, s.cand_index[j]);
+            if (s.nb.size() == k_max && !(e < s.nb.back())) continue;
+            if (s.nb.size() < k_max) s.nb.push_back(e);
+            std::size_t t = s.nb.size() - 1;
+            for (; t > 0 && e < s.nb[t - 1]; --t) s.nb[t] = s.nb[t - 1];
+            s.nb[t] = e;
+          }
         }
         if (s.nb.empty()) continue;
         const std::size_t k = s.nb.size();
         if (s.nb[0].first <= cfg.repeat_radius_m * cfg.repeat_radius_m) ++repeated_in[c];
         if (s.nb[k - 1].first > cfg.plane_radius_m * cfg.plane_radius_m) continue;
         if (k < static_cast<std::size_t>(cfg.min_plane_neighbours)) continue;
-        dist_in[c].push_back(point_to_plane(q, prev_S, s.nb, k));
+        dist_of[i] = point_to_plane(q, prev_S, s.nb, k);
+        planar[i] = 1;
       }
     }
   });
   std::size_t repeated = 0;
   std::vector<double> dist;  // only their median is reported, so the order is the cells'
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    repeated += repeated_in[c];
-    dist.insert(dist.end(), dist_in[c].begin(), dist_in[c].end());
-  }
+  for (const std::size_t r : repeated_in) repeated += r;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    if (planar[i]) dist.push_back(dist_of[i]);
   out.repeatability = static_cast<double>(repeated) / static_cast<double>(curr_S.size());
   out.with_plane = dist.size();
   if (!dist.empty()) {

@@ -161,3 +161,58 @@ TEST(ScanRealism, TheGridGivesTheBruteForceNumbersToTheBit) {
     EXPECT_EQ(grid.median_point_to_plane_m, brute.median_point_to_plane_m);
   }
 }
+
+// Where single precision cannot decide (scan_realism drops candidates on float distances first,
+// sim/float_distances.hpp): a kilometre from the origin, a 0.1 m lattice (not binary, so lattice
+// distances differ in their last bits) with copies moved by 1e-9 to 1e-7 m (ties in float, not in
+// double) and exact duplicates, where the 10 nearest are picked among near-ties; and a 0.5 m lattice
+// (the cells' side: points on cell faces) with queries at the radius (0.5 m) or the repeat radius
+// (0.1 m) of a lattice point in a random direction, so whether that point counts turns on the last
+// bits of its distance, and with it the query's plane. One query a call, so every query's repeat,
+// plane and distance are compared, not only the median.
+TEST(ScanRealism, TheSinglePrecisionFilterKeepsTheExactAnswerFarFromTheOrigin) {
+  Rng rng(7);
+  const Vec3 far(1000.0, -2000.0, 500.0);
+  std::vector<Vec3> dense, sparse;
+  for (int x = -6; x <= 6; ++x)
+    for (int y = -6; y <= 6; ++y)
+      for (int z = -3; z <= 3; ++z)
+        if (rng.uniform(0, 1) < 0.4) dense.push_back(far + Vec3(0.1 * x, 0.1 * y, 0.1 * z));
+  const std::size_t n = dense.size();
+  for (std::size_t i = 0; i < n; i += 4)
+    dense.push_back(dense[i] + std::pow(10.0, rng.uniform(-9, -7)) * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+  for (std::size_t i = 1; i < n; i += 5) dense.push_back(dense[i]);
+  for (int x = -3; x <= 3; ++x)
+    for (int y = -3; y <= 3; ++y)
+      for (int z = -2; z <= 2; ++z)
+        if (rng.uniform(0, 1) < 0.8) sparse.push_back(far + Vec3(0.5 * x, 0.5 * y, 0.5 * z));
+  const auto cell = [&](int h) { return static_cast<double>(static_cast<int>(std::floor(rng.uniform(-h, h + 1)))); };
+  const auto unit = [&] {
+    const Vec3 u(rng.normal(), rng.normal(), rng.normal());
+    return Vec3(u / u.norm());
+  };
+  const ScanRealismConfig cfg;
+  ScanRealismConfig few = cfg;  // on the 0.5 m lattice a query has a handful of neighbours within 0.5 m
+  few.min_plane_neighbours = 3;
+  std::size_t planar[2] = {0, 0}, repeated[2] = {0, 0}, queries[2] = {0, 0};
+  for (int trial = 0; trial < 400; ++trial) {
+    const bool on_sparse = trial % 2 == 1;
+    const Vec3 q = on_sparse ? Vec3(far + 0.5 * Vec3(cell(2), cell(2), cell(1)) + (trial % 3 ? 0.5 : 0.1) * unit())
+                   : trial % 4 == 0 ? Vec3(far + 0.1 * Vec3(cell(4), cell(4), cell(2)))
+                                    : Vec3(far + Vec3(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), rng.uniform(-0.2, 0.2)));
+    const std::vector<Vec3>& prev = on_sparse ? sparse : dense;
+    const ScanRealism grid = scan_realism(prev, {q}, Iso3::Identity(), on_sparse ? few : cfg),
+                      brute = brute_force_realism(prev, {q}, on_sparse ? few : cfg);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    EXPECT_EQ(grid.with_plane, brute.with_plane);
+    EXPECT_EQ(grid.repeatability, brute.repeatability);
+    EXPECT_EQ(grid.median_point_to_plane_m, brute.median_point_to_plane_m);
+    planar[on_sparse] += brute.with_plane;
+    repeated[on_sparse] += brute.repeatability > 0.0 ? 1 : 0;
+    ++queries[on_sparse];
+  }
+  // Both kinds of answer occur on the sparse lattice, and the dense one fits planes throughout.
+  EXPECT_GT(planar[1], 20u);
+  EXPECT_GT(repeated[1], 20u);
+  EXPECT_EQ(planar[0], queries[0]);
+}
