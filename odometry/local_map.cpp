@@ -16,7 +16,8 @@ LocalMap::LocalMap(const LocalMapConfig& cfg) : cfg_(cfg), inv_cell_(1.0 / cfg.c
 // Visits cells in Chebyshev rings r = 0, 1, … around q's cell. After ring r every point closer
 // than r·cell + (distance from q to its own cell's faces) has been seen; `visit(cell)` returns
 // the squared distance that still needs covering (its current worst accepted distance), and the
-// walk stops once that is covered or the rings pass radius_m. A cell whose box lies farther from q
+// walk stops once that is covered or the rings pass radius_m (or at once when visit returns a
+// negative value: the caller has its answer). A cell whose box lies farther from q
 // than that distance cannot improve the answer and is skipped before its hash lookup (exact: the
 // answer is the same as visiting it), so a query near its nearest point probes a few cells, not 27.
 template <class Visit>
@@ -47,7 +48,9 @@ void LocalMap::visit_rings(const Vec3& q, double radius_m, Visit&& visit) const 
           const double gz = gap(dz, f.z());
           if (gxy2 + gz * gz > need2 + kSlack) continue;
           const std::uint32_t i = index_.find(voxel_key(c + VoxelCoord(dx, dy, dz)));
-          if (i != VoxelHashIndex::kNone) need2 = visit(cells_[i]);
+          if (i == VoxelHashIndex::kNone) continue;
+          need2 = visit(cells_[i]);
+          if (need2 < 0.0) return;
         }
       }
     }
@@ -77,11 +80,39 @@ std::size_t LocalMap::knn(const Vec3& q, std::size_t k, double radius_m, Vec3* p
   return n;
 }
 
+// The same cells as knn(q, 1, radius_m) visits while it has found nothing (its need2 stays
+// radius_m², so it skips the same cells), left at the first point closer than radius_m: the same
+// yes or no.
+bool LocalMap::any_within(const Vec3& q, double radius_m) const {
+  const double max2 = radius_m * radius_m;
+  bool found = false;
+  visit_rings(q, radius_m, [&](const Cell& cell) {
+    for (const Vec3& p : cell.points)
+      if ((p - q).squaredNorm() < max2) {
+        found = true;
+        return -1.0;
+      }
+    return max2;
+  });
+  return found;
+}
+
 bool LocalMap::nearest(const Vec3& q, double radius_m, Vec3* point, Vec3* normal, double* sq_dist_m2) const {
   double best = radius_m * radius_m;
   const Cell* best_cell = nullptr;
   std::size_t best_i = 0;
   visit_rings(q, radius_m, [&](const Cell& cell) {
+    if (cell.no_normal == 0) {  // every point is a candidate: the test below without its loads
+      for (std::size_t i = 0; i < cell.points.size(); ++i) {
+        const double d2 = (cell.points[i] - q).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          best_cell = &cell;
+          best_i = i;
+        }
+      }
+      return best;
+    }
     for (std::size_t i = 0; i < cell.points.size(); ++i) {
       const double d2 = (cell.points[i] - q).squaredNorm();
       if (d2 < best && cell.normals[i].squaredNorm() > 0.0) {
@@ -106,9 +137,7 @@ std::size_t LocalMap::insert(const std::vector<Vec3>& points_W) {
   if (n_points_ > 0) {
     const double min_d = cfg_.min_dist_new_point_m;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points_W.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
-      Vec3 p;
-      double d2;
-      for (std::size_t i = r.begin(); i != r.end(); ++i) accept[i] = knn(points_W[i], 1, min_d, &p, &d2) == 0;
+      for (std::size_t i = r.begin(); i != r.end(); ++i) accept[i] = !any_within(points_W[i], min_d);
     });
   }
   // 2. Insert, remembering where each new point went (cell, position in it).
@@ -121,6 +150,7 @@ std::size_t LocalMap::insert(const std::vector<Vec3>& points_W) {
       c = static_cast<std::uint32_t>(cells_.size());
       cells_.emplace_back();
       keys_.push_back(key);
+      firsts_.push_back(points_W[i]);
       index_.insert(key, c);
     }
     Cell& cell = cells_[c];
@@ -145,6 +175,7 @@ std::size_t LocalMap::insert(const std::vector<Vec3>& points_W) {
       cell.normals[added[a].second] = normal_of(sample_covariance(nb, idx.data(), n, p));
     }
   });
+  for (const auto& [c, i] : added) cells_[c].no_normal += cells_[c].normals[i].squaredNorm() > 0.0 ? 0 : 1;
   return added.size();
 }
 
@@ -152,21 +183,23 @@ void LocalMap::crop(const Vec3& center_W, double radius_m) {
   const double r2 = (radius_m + cfg_.cell_m) * (radius_m + cfg_.cell_m);
   // Compact the kept cells in place (their order is kept), then index them afresh.
   std::size_t kept = 0;
+  // A cell is never empty (it is made for a point), so its first point is its test.
   for (std::size_t i = 0; i < cells_.size(); ++i) {
-    const Vec3 centre = cells_[i].points.empty() ? center_W : cells_[i].points.front();
-    if ((centre - center_W).squaredNorm() > r2) {
+    if ((firsts_[i] - center_W).squaredNorm() > r2) {
       n_points_ -= cells_[i].points.size();
       continue;
     }
     if (kept != i) {
       cells_[kept] = std::move(cells_[i]);
       keys_[kept] = keys_[i];
+      firsts_[kept] = firsts_[i];
     }
     ++kept;
   }
   if (kept == cells_.size()) return;
   cells_.resize(kept);
   keys_.resize(kept);
+  firsts_.resize(kept);
   index_.clear();
   for (std::size_t i = 0; i < kept; ++i) index_.insert(keys_[i], static_cast<std::uint32_t>(i));
 }

@@ -46,9 +46,12 @@ class LocalMap {
   struct Cell {
     std::vector<Vec3> points;
     std::vector<Vec3> normals;  // zero when the neighbourhood was too small for a normal
+    std::uint32_t no_normal = 0;  // how many of the normals are zero (none: nearest skips the test)
   };
   // Up to k nearest map points closer than radius_m (closest first); returns the count.
   std::size_t knn(const Vec3& q, std::size_t k, double radius_m, Vec3* points, double* sq_dists) const;
+  // Whether a map point lies closer than radius_m to q: knn(q, 1, radius_m) > 0, stopping at the first.
+  bool any_within(const Vec3& q, double radius_m) const;
   template <class Visit>
   void visit_rings(const Vec3& q, double radius_m, Visit&& visit) const;
 
@@ -56,6 +59,7 @@ class LocalMap {
   double inv_cell_;
   std::vector<Cell> cells_;
   std::vector<std::uint64_t> keys_;  // keys_[i]: cells_[i]'s voxel key
+  std::vector<Vec3> firsts_;         // firsts_[i]: cells_[i]'s first point (the crop's test, in one array)
   VoxelHashIndex index_;             // voxel key → position in cells_
   std::size_t n_points_ = 0;
 };
