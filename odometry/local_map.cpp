@@ -18,8 +18,9 @@ LocalMap::LocalMap(const LocalMapConfig& cfg) : cfg_(cfg), inv_cell_(1.0 / cfg.c
 // the squared distance that still needs covering (its current worst accepted distance), and the
 // walk stops once that is covered or the rings pass radius_m (or at once when visit returns a
 // negative value: the caller has its answer). A cell whose box lies farther from q
-// than that distance cannot improve the answer and is skipped before its hash lookup (exact: the
-// answer is the same as visiting it), so a query near its nearest point probes a few cells, not 27.
+// than that distance cannot improve the answer and is skipped before its hash lookup, and a found
+// cell whose points' box lies farther is skipped before its points are read (exact: the answer is
+// the same as visiting it), so a query near its nearest point probes a few cells, not 27.
 template <class Visit>
 void LocalMap::visit_rings(const Vec3& q, double radius_m, Visit&& visit) const {
   const VoxelCoord c = voxel_of(q, inv_cell_);
@@ -49,7 +50,14 @@ void LocalMap::visit_rings(const Vec3& q, double radius_m, Visit&& visit) const 
           if (gxy2 + gz * gz > need2 + kSlack) continue;
           const std::uint32_t i = index_.find(voxel_key(c + VoxelCoord(dx, dy, dz)));
           if (i == VoxelHashIndex::kNone) continue;
-          need2 = visit(cells_[i]);
+          const Cell& cell = cells_[i];
+          double b2 = 0.0;  // squared gap from q to the box of the cell's points
+          for (int a = 0; a < 3; ++a) {
+            const double g = std::max({0.0, static_cast<double>(cell.lo[a]) - q[a], q[a] - static_cast<double>(cell.hi[a])});
+            b2 += g * g;
+          }
+          if (b2 > need2 + kSlack) continue;
+          need2 = visit(cell);
           if (need2 < 0.0) return;
         }
       }
@@ -154,6 +162,14 @@ std::size_t LocalMap::insert(const std::vector<Vec3>& points_W) {
       index_.insert(key, c);
     }
     Cell& cell = cells_[c];
+    for (int a = 0; a < 3; ++a) {
+      const double v = points_W[i][a];
+      float down = static_cast<float>(v), up = down;
+      if (static_cast<double>(down) > v) down = std::nextafter(down, -std::numeric_limits<float>::infinity());
+      if (static_cast<double>(up) < v) up = std::nextafter(up, std::numeric_limits<float>::infinity());
+      cell.lo[a] = cell.points.empty() ? down : std::min(cell.lo[a], down);
+      cell.hi[a] = cell.points.empty() ? up : std::max(cell.hi[a], up);
+    }
     cell.points.push_back(points_W[i]);
     cell.normals.push_back(Vec3::Zero());
     added.emplace_back(c, static_cast<std::uint32_t>(cell.points.size() - 1));

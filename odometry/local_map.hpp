@@ -44,6 +44,9 @@ class LocalMap {
 
  private:
   struct Cell {
+    // Bounds of the points, rounded outward to float: a cell whose points all lie farther than the
+    // walk's need is skipped without loading them.
+    float lo[3] = {0.0f, 0.0f, 0.0f}, hi[3] = {0.0f, 0.0f, 0.0f};
     std::vector<Vec3> points;
     std::vector<Vec3> normals;  // zero when the neighbourhood was too small for a normal
     std::uint32_t no_normal = 0;  // how many of the normals are zero (none: nearest skips the test)
