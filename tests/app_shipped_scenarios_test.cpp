@@ -14,7 +14,7 @@ namespace {
 TEST(ShippedScenarios, EveryScenarioAndExampleLoads) {
   const fs::path src = RAYDAR_SOURCE_DIR;
   std::size_t loaded = 0;
-  for (const fs::path dir : {src / "scenarios", src / "scenarios" / "examples"}) {
+  for (const fs::path& dir : {src / "scenarios", src / "scenarios" / "examples"}) {
     for (const auto& e : fs::directory_iterator(dir)) {
       if (e.path().extension() != ".yaml") continue;
       EXPECT_NO_THROW(load_scenario(e.path().string(), {})) << e.path();

@@ -65,7 +65,9 @@ void expect_same_stream(const std::vector<Fed>& got, const std::vector<Fed>& wan
   for (std::size_t i = 0; i < got.size(); ++i) {
     SCOPED_TRACE(std::string(what) + ": event " + std::to_string(i));
     ASSERT_EQ(got[i].imu, want[i].imu);
-    if (has_t_meas) EXPECT_EQ(got[i].t_meas_ns, want[i].t_meas_ns);
+    if (has_t_meas) {
+      EXPECT_EQ(got[i].t_meas_ns, want[i].t_meas_ns);
+    }
     EXPECT_EQ(got[i].stamp_ns, want[i].stamp_ns);
     EXPECT_EQ(got[i].arrival_ns, want[i].arrival_ns);
     EXPECT_EQ(got[i].seq, want[i].seq);
@@ -90,7 +92,9 @@ TEST(AppStream, SimulatedSourceYieldsEveryScanAndSampleInArrivalOrderImuFirstOnT
     }
     if (i == 0) continue;
     ASSERT_LE(fed[i - 1].arrival_ns, fed[i].arrival_ns) << "event " << i;
-    if (fed[i - 1].arrival_ns == fed[i].arrival_ns) EXPECT_FALSE(!fed[i - 1].imu && fed[i].imu) << "event " << i;
+    if (fed[i - 1].arrival_ns == fed[i].arrival_ns) {
+      EXPECT_FALSE(!fed[i - 1].imu && fed[i].imu) << "event " << i;
+    }
   }
   EXPECT_EQ(next_seq, source.scan_count());
   EXPECT_GT(next_seq, 30u);            // 16 Hz over 2.5 s

@@ -125,7 +125,9 @@ TEST(Ekf, RadarVelocityJacobianMatchesFiniteDifferences) {
       }
       // The gyro-bias block is +R_R_S [t_S_R]× (ekf-rio's updateRadarEgoVelocity has the opposite sign).
       const Mat3 R_R_S = x.q_S_R.toRotationMatrix().transpose();
-      if (use_gyro) EXPECT_LT((p.H.block<3, 3>(0, 12) - R_R_S * so3::hat(x.t_S_R)).norm(), 1e-12);
+      if (use_gyro) {
+        EXPECT_LT((p.H.block<3, 3>(0, 12) - R_R_S * so3::hat(x.t_S_R)).norm(), 1e-12);
+      }
     }
   }
 }

@@ -112,7 +112,9 @@ TEST(ApdgicpOdometry, WithoutPriorRecoversFromFailedScansInATurn) {
     if (seq == 20 || seq == 21) scan.points.clear();
     const auto e = m.add_radar(scan);
     ASSERT_TRUE(e);
-    if (seq == 20 || seq == 21) EXPECT_FALSE(e->fresh);
+    if (seq == 20 || seq == 21) {
+      EXPECT_FALSE(e->fresh);
+    }
     if (seq > 21 && !e->fresh) ++stale_after_gap;
     last_est = make_iso(e->q_W_B, e->p_W);
     last_true = s.T_W_B();
