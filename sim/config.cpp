@@ -367,13 +367,29 @@ std::optional<std::string> ConfigNode::scalar() const {
   return node_.Scalar();
 }
 
-std::string ConfigNode::get_yaml(std::string_view key) const {
-  YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) return "";
+namespace {
+// A scalar as written, a list or map in flow style.
+std::string yaml_text(const YAML::Node& n) {
   if (n.IsScalar()) return n.Scalar();
   YAML::Emitter em;
   em << YAML::Flow << n;
   return em.c_str();
+}
+}  // namespace
+
+std::string ConfigNode::get_yaml(std::string_view key) const {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return "";
+  return yaml_text(n);
+}
+
+std::vector<std::string> ConfigNode::get_yaml_list(std::string_view key) const {
+  YAML::Node n = lookup(key);
+  std::vector<std::string> out;
+  if (!n.IsDefined() || n.IsNull()) return out;
+  if (!n.IsSequence()) fail(key, "expected a list of values ([a, b, ...])");
+  for (const YAML::Node& e : n) out.push_back(yaml_text(e));
+  return out;
 }
 
 std::string ConfigNode::get_enum(std::string_view key, const std::string& fallback,

@@ -62,6 +62,9 @@ class ConfigNode {
   // The value of `key` as YAML text (a scalar as written, a list or map in flow style), for
   // passing on as a `--set` override; "" when absent.
   std::string get_yaml(std::string_view key) const;
+  // Each element of the list `key` as get_yaml gives it; empty when absent; a value that is not a
+  // list is an error naming the key.
+  std::vector<std::string> get_yaml_list(std::string_view key) const;
   // A file path: relative paths are taken relative to the folder of the scenario file that holds
   // the key (so a scenario and its data move together), or to the top-level `files_dir` when the
   // document has one (a sweep's copy of its base scenario points back to the original's folder so),

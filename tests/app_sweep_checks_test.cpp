@@ -129,6 +129,20 @@ TEST(SweepChecks, DuplicateSeedsValuesAndKeysAreRefusedAtLoadNotAtRunTime) {
           "'methods' overlaps 'methods'"));
 }
 
+// Found by libFuzzer: axis values were written out as YAML text and parsed again; a scalar holding
+// bytes that are not UTF-8 does not parse again, and yaml-cpp's exception escaped load_sweep.
+TEST(SweepChecks, AxisValuesThatAreNotAListOrNotYamlTextAreRefusedNamingTheKey) {
+  const fs::path dir = tiny_folder("values");
+  const std::string head = "name: s\nbase: tiny.yaml\nseeds: 1\naxes:\n  - key: radar.latency_s\n    values: ";
+  const std::string bytes(20, '\xff');
+  for (const std::string& v : {bytes + "[0.0, 0.1]", std::string("0.1"), std::string("\"[0.0, 0.1]\"")}) {
+    const std::string e = load_error(dir, head + v + "\n");
+    EXPECT_TRUE(has(e, "usage: " + (dir / "s.yaml").string() + ":6: axes[0].values: expected a list of values"))
+        << v.substr(20) << ": " << e;
+  }
+  EXPECT_TRUE(has(load_error(dir, head + "[" + bytes + ", 0.1]\n"), "usage: ")) << "a value that is not YAML text";
+}
+
 TEST(SweepChecks, UnknownMetricPathsAreRefusedListingTheAllowedOnes) {
   // They used to give empty columns in results.csv.
   const fs::path dir = tiny_folder("metrics");

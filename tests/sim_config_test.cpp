@@ -73,6 +73,19 @@ TEST(Config, SetParsesYamlValuesSuchAsLists) {
   EXPECT_EQ(m[0], "imu_doppler");
 }
 
+TEST(Config, YamlListGivesEachElementAsTextThatSetReadsBack) {
+  Config c = Config::from_string("v: [0.1, fast, [icp, ndt], {a: 1}, \"[ekf]\", ~]\nw: 0.1\n", "s.yaml");
+  const auto v = c.root().get_yaml_list("v");
+  EXPECT_EQ(v, (std::vector<std::string>{"0.1", "fast", "[icp, ndt]", "{a: 1}", "[ekf]", "~"}));
+  EXPECT_TRUE(c.root().get_yaml_list("absent").empty());
+  EXPECT_NE(error_of([&] { c.root().get_yaml_list("w"); }).find("s.yaml:2: w: expected a list of values"),
+            std::string::npos);
+  // A list or map element, passed on as an override, is the same value again.
+  Config d = Config::from_string("x: 0\n", "t.yaml", {"x=" + v[2], "y=" + v[3]});
+  EXPECT_EQ(d.root().get<std::vector<std::string>>("x", {}), (std::vector<std::string>{"icp", "ndt"}));
+  EXPECT_EQ(d.root().section("y").get<int>("a", 0), 1);
+}
+
 TEST(Config, EnumListsAllowedValues) {
   Config c = Config::from_string("world: {kind: moon}\n", "s.yaml");
   const std::string e = error_of([&] { c.root().section("world").get_enum("kind", "mine", {"mine", "forest", "carpark"}); });

@@ -127,17 +127,10 @@ void read_axes(const ConfigNode& root, const std::string& design, SweepPlan& p) 
     check_own_key(a, "key", ax.key, taken_keys(p));
     if (a.has("values") && a.has("range")) a.fail("range", "give either values or range, not both");
     if (a.has("values")) {
-      const std::string y = a.get_yaml("values");
-      YAML::Node n = YAML::Load(y);
-      if (!n.IsSequence()) a.fail("values", "expected a list of values");
-      for (const auto& v : n) {
-        if (v.IsScalar()) ax.values.push_back(v.Scalar());
-        else {
-          YAML::Emitter em;
-          em << YAML::Flow << v;
-          ax.values.push_back(em.c_str());
-        }
-      }
+      // Element by element from the parsed document: the text of the whole list, parsed again,
+      // need not be YAML (a scalar holding bytes that are not UTF-8 made yaml-cpp throw, found by
+      // libFuzzer).
+      ax.values = a.get_yaml_list("values");
       if (ax.values.empty()) a.fail("values", "empty axis: give at least one value");
       check_distinct(a, "values", ax.values, "value");
     } else if (a.has("range")) {
