@@ -74,11 +74,13 @@ TEST(ScanProducts, ManyTasksAskingAtOnceGetOneValueMadeOnceWithItsOwnParallelLoo
   EXPECT_EQ((*got[0])[9999], 9999 + 7);
 }
 
-// The imu_doppler method and the five scan matchers down the synthetic tunnel, fed one after the
-// other per scan; with `share`, through one ScanProducts per scan as the suite does. `odometry`:
+// The imu_doppler method and the five scan matchers (or the methods `ids`) down the synthetic
+// tunnel, fed one after the other per scan; with `share`, through one ScanProducts per scan as the suite does. `odometry`:
 // the methods' keys, as a scenario's odometry section.
-std::vector<std::vector<OdometryEstimate>> run_together(bool share, const std::string& odometry, std::size_t* products_per_scan) {
-  const std::vector<std::string> ids = {"imu_doppler", "icp", "icp_4dof", "apdgicp", "apdgicp_imu_prior", "ndt"};
+const std::vector<std::string> kSix = {"imu_doppler", "icp", "icp_4dof", "apdgicp", "apdgicp_imu_prior", "ndt"};
+
+std::vector<std::vector<OdometryEstimate>> run_together(bool share, const std::string& odometry, std::size_t* products_per_scan,
+                                                        const std::vector<std::string>& ids = kSix) {
   const Config cfg = Config::from_string(odometry, "<test>");
   std::vector<std::unique_ptr<OdometryMethod>> methods;
   for (const std::string& id : ids) methods.push_back(make_method(id, cfg.root().section(id), 1));
@@ -144,8 +146,9 @@ TEST(ScanProducts, AMethodConfiguredApartMakesItsOwn) {
   const auto shared = run_together(true, odometry, &shared_products);
   EXPECT_EQ(shared_products, 6u);
   expect_same_estimates(alone, shared);
-  const auto defaults = run_together(false, "{}", &alone_products);
-  EXPECT_NE(defaults[4].back().p_W, alone[4].back().p_W);  // the keys do change that method
+  const auto defaults = run_together(false, "{}", &alone_products, {"apdgicp_imu_prior"});
+  ASSERT_EQ(defaults[0].size(), alone[4].size());
+  EXPECT_NE(defaults[0].back().p_W, alone[4].back().p_W);  // the keys do change that method
 }
 
 }  // namespace
