@@ -37,6 +37,8 @@ if(RAYDAR_FUZZ)
   endif()
   # Every library gets coverage instrumentation and the sanitizers; the harnesses add the driver.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # …except numeric kernels no harness steers (the list says which and why; the sanitizers stay).
+  add_compile_options(-fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/coverage_ignorelist.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # Instrumented executables carry ~180 MB of code and debug information each: LLVM's lld links one in
