@@ -66,7 +66,8 @@ struct TopicStream {
 // structure rosbag::Bag::open walks is checked first: every record fits in the file, the bag
 // header's index_pos and every chunk info's chunk_pos are record boundaries (of a chunk), and a
 // chunk's uncompressed size is its data size when uncompressed and at most kMaxChunkRatio times it
-// (or kMaxChunkBytes) when compressed. "" when it holds, else what is wrong, naming the byte.
+// (or kMaxChunkBytes) when compressed, and every index entry after an uncompressed chunk is a message
+// record of it (index_problem). "" when it holds, else what is wrong, naming the byte.
 constexpr std::uint64_t kMaxChunkRatio = 1000, kMaxChunkBytes = 64u << 20;
 
 struct BagRecord {
@@ -118,6 +119,37 @@ std::string read_record(std::ifstream& in, std::uint64_t pos, std::uint64_t end,
   return "";
 }
 
+// The records of the chunk read last, by their offset in its uncompressed data, with their op.
+struct ChunkRecords {
+  bool any = false, packed = false;
+  std::map<std::uint64_t, std::string> op_at;
+};
+
+// An index data record (op 0x04, version 1: `count` entries of <u32 sec><u32 nsec><u32 offset>)
+// lists where its connection's messages start in the chunk it follows; rosbag reads a message at
+// that offset of the chunk's buffer without checking it (found by libFuzzer under ASan: an offset
+// past the chunk's end read outside the buffer). Each offset must be a message data record of that
+// chunk (op 0x02: what rosbag's writer indexes). Compressed chunks are left to rosbag. "" when it holds.
+std::string index_problem(std::ifstream& in, const BagRecord& r, std::uint64_t data_at, const ChunkRecords& chunk) {
+  if (field_value<std::uint32_t>(r, "ver", 0) != 1) return "";  // rosbag refuses other versions itself
+  const std::uint32_t count = field_value<std::uint32_t>(r, "count", 0);
+  if (std::uint64_t{count} * 12 > r.data_len)
+    return record_at(r.pos) + ": index claims " + std::to_string(count) + " entries in " + std::to_string(r.data_len) + " bytes";
+  if (!chunk.any || chunk.packed) return "";
+  std::string data(std::size_t{count} * 12, '\0');
+  if (!in.seekg(static_cast<std::streamoff>(data_at)).read(data.data(), static_cast<std::streamsize>(data.size())))
+    return record_at(r.pos) + ": the file ends inside the index";
+  for (std::uint32_t i = 0; i < count; ++i) {
+    std::uint32_t offset = 0;
+    std::memcpy(&offset, data.data() + 12 * std::size_t{i} + 8, 4);
+    const auto at = chunk.op_at.find(offset);
+    if (at == chunk.op_at.end() || at->second != "\x02")
+      return record_at(r.pos) + ": index entry " + std::to_string(i) + " points at byte " + std::to_string(offset) +
+             " of its chunk, which is not the start of a message record there";
+  }
+  return "";
+}
+
 std::string bag_layout_problem(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::error_code ec;
@@ -125,6 +157,7 @@ std::string bag_layout_problem(const std::filesystem::path& path) {
   if (!in || ec) return "cannot be read";
   std::vector<BagRecord> records;
   std::set<std::uint64_t> chunks;  // positions of chunk records
+  ChunkRecords chunk;               // the last chunk's records (an index follows its chunk)
   for (std::uint64_t pos = 13; pos < size;) {
     BagRecord r;
     if (std::string problem = read_record(in, pos, size, "the file", r); !problem.empty()) return problem;
@@ -142,11 +175,16 @@ std::string bag_layout_problem(const std::filesystem::path& path) {
       // The records inside an uncompressed chunk (connections, message data) are what rosbag parses
       // when it reads a message; a compressed chunk's are checked by rosbag's decompressor only.
       const std::uint64_t chunk_end = data_at + r.data_len;
+      chunk = ChunkRecords{true, packed, {}};
       for (std::uint64_t q = data_at; !packed && q < chunk_end;) {
         BagRecord inner;
         if (std::string problem = read_record(in, q, chunk_end, "its chunk", inner); !problem.empty()) return problem;
+        const auto inner_op = inner.fields.find("op");
+        chunk.op_at[q - data_at] = inner_op == inner.fields.end() ? std::string() : inner_op->second;
         q = static_cast<std::uint64_t>(in.tellg()) + inner.data_len;
       }
+    } else if (op != r.fields.end() && op->second == "\x04") {
+      if (std::string problem = index_problem(in, r, data_at, chunk); !problem.empty()) return problem;
     }
     pos = data_at + r.data_len;
     records.push_back(std::move(r));

@@ -269,14 +269,21 @@ TEST_F(DatasetErrors, AMessageShorterThanItsTypeIsADataErrorNamingTheBagAndTopic
   std::filesystem::remove_all(d);
 }
 
+// A bag of the fuzz corpus (tests/fuzz/corpus/bag/) refused before rosbag reads it, naming the
+// record's byte and `why`.
+void expect_refused_corpus_bag(const std::string& name, const std::string& why) {
+  const std::filesystem::path bag = std::filesystem::path(RAYDAR_SOURCE_DIR "/tests/fuzz/corpus/bag") / name;
+  const std::string e = data_error(bag);
+  EXPECT_MENTIONS(e, bag.string() + ": not a readable ROS1 bag: record at byte ");
+  EXPECT_MENTIONS(e, why);
+}
+
 // Found by libFuzzer under ASan (tests/fuzz/corpus/bag/chunk_message_header_overrun.bag): a field of
 // a message data header inside a chunk claimed more bytes than the header held, and ROS's
 // Header::parse (which trusts lengths up to 1 MB) copied past its buffer. The records inside every
 // uncompressed chunk are bounded like the top-level ones before rosbag reads them.
 TEST_F(DatasetErrors, ARecordInsideAChunkClaimingMoreThanItsHeaderIsRefusedBeforeRosbagParsesIt) {
-  const std::filesystem::path bag = RAYDAR_SOURCE_DIR "/tests/fuzz/corpus/bag/chunk_message_header_overrun.bag";
-  EXPECT_MENTIONS(data_error(bag), bag.string() + ": not a readable ROS1 bag: record at byte ");
-  EXPECT_MENTIONS(data_error(bag), ": header field runs past the header");
+  expect_refused_corpus_bag("chunk_message_header_overrun.bag", ": header field runs past the header");
   // The same for a record written by raydar: one field length inside the first chunk made too long.
   const auto d = copy("chunkfield");
   const auto path = d / "dataset.bag";
@@ -289,6 +296,68 @@ TEST_F(DatasetErrors, ARecordInsideAChunkClaimingMoreThanItsHeaderIsRefusedBefor
   std::memcpy(bytes.data() + conn - 4, &len, 4);
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   EXPECT_MENTIONS(data_error(path), ": header field runs past the header");
+  std::filesystem::remove_all(d);
+}
+
+// The first top-level record of `bytes` (a ROS bag 2.0) whose op field is `op`: where its header's
+// fields and its data start.
+struct RecordAt {
+  std::size_t header = 0, data = 0;  // byte of the header's first field; of the data
+  std::uint32_t data_len = 0;
+  std::map<std::string, std::size_t> value_at;  // field name → byte of its value
+};
+RecordAt first_record(const std::string& bytes, char op) {
+  for (std::size_t pos = 13; pos + 4 <= bytes.size();) {
+    RecordAt r;
+    std::uint32_t header_len = 0;
+    std::memcpy(&header_len, bytes.data() + pos, 4);
+    r.header = pos + 4;
+    for (std::size_t k = r.header; k + 4 <= r.header + header_len;) {
+      std::uint32_t len = 0;
+      std::memcpy(&len, bytes.data() + k, 4);
+      const std::size_t eq = bytes.find('=', k + 4);
+      r.value_at[bytes.substr(k + 4, eq - k - 4)] = eq + 1;
+      k += 4 + len;
+    }
+    std::memcpy(&r.data_len, bytes.data() + r.header + header_len, 4);
+    r.data = r.header + header_len + 4;
+    if (r.value_at.count("op") && bytes[r.value_at["op"]] == op) return r;
+    pos = r.data + r.data_len;
+  }
+  ADD_FAILURE() << "no record with op " << int(op);
+  return {};
+}
+
+// Found by libFuzzer under ASan (a 5-minute run with a random seed): an index entry's offset past
+// its chunk's end; rosbag read a message header there, outside the chunk's buffer.
+TEST_F(DatasetErrors, AnIndexEntryThatIsNotAMessageOfItsChunkIsRefusedBeforeRosbagReadsThere) {
+  expect_refused_corpus_bag("index_offset_outside_chunk.bag", "which is not the start of a message record there");
+  // The same for a bag written by raydar: its first index entry moved one byte into its message,
+  // then past the chunk; and the index claiming one entry more than its data holds.
+  const auto d = copy("index_offset");
+  const auto path = d / "dataset.bag";
+  const std::string good = bytes_of(path);
+  const RecordAt index = first_record(good, '\x04');
+  ASSERT_TRUE(index.value_at.count("count"));
+  std::uint32_t count = 0, first = 0;
+  std::memcpy(&count, good.data() + index.value_at.at("count"), 4);
+  ASSERT_GT(count, 0u);
+  ASSERT_EQ(index.data_len, 12u * count);
+  std::memcpy(&first, good.data() + index.data + 8, 4);  // <u32 sec><u32 nsec><u32 offset>
+  for (const std::uint32_t bump : {1u, 1u << 30}) {
+    std::string bytes = good;
+    const std::uint32_t offset = first + bump;
+    std::memcpy(bytes.data() + index.data + 8, &offset, 4);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    EXPECT_MENTIONS(data_error(path), ": index entry 0 points at byte " + std::to_string(offset) + " of its chunk");
+  }
+  std::string bytes = good;
+  const std::uint32_t more = count + 1;
+  std::memcpy(bytes.data() + index.value_at.at("count"), &more, 4);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_MENTIONS(data_error(path), ": index claims " + std::to_string(more) + " entries in " + std::to_string(12 * count) + " bytes");
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << good;
+  EXPECT_EQ(data_error(path), "");
   std::filesystem::remove_all(d);
 }
 
